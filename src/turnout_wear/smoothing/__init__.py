@@ -1,11 +1,12 @@
 """Smoothing stage: remove the jagged noise of simulated wear distributions.
 
 ``smooth(values, dx, method=NAME, **params)`` with ``NAME`` one of :data:`SMOOTHERS` (``none``,
-``moving_average``, ``median``, ``gaussian``, ``vondrak``, ``adaptive_turnout``); Vondrak's measures of
+``moving_average``, ``median``, ``gaussian``, ``vondrak``, ``adaptive_turnout``, ``adaptive_turnout_paper``); Vondrak's measures of
 fit and smoothness with :func:`vondrak_measures`.
 """
 
-from turnout_wear.smoothing.adaptive import AdaptiveTurnout
+from turnout_wear.smoothing.adaptive import AdaptiveTurnoutPaper
+from turnout_wear.smoothing.adaptive_ici import AdaptiveTurnout
 from turnout_wear.smoothing.base import SMOOTHERS, make_smoother, smooth
 from turnout_wear.smoothing.fixed import Gaussian, Median, MovingAverage, NoSmoothing
 from turnout_wear.smoothing.vondrak import Vondrak, third_differences, vondrak_measures
@@ -13,6 +14,7 @@ from turnout_wear.smoothing.vondrak import Vondrak, third_differences, vondrak_m
 __all__ = [
     "SMOOTHERS",
     "AdaptiveTurnout",
+    "AdaptiveTurnoutPaper",
     "Gaussian",
     "Median",
     "MovingAverage",

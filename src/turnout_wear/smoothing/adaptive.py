@@ -1,4 +1,9 @@
-"""The paper's "turnout area adaptive filtering" (Eqs. 3-13), segment by segment with Hermite joins.
+"""The paper's "turnout area adaptive filtering" (Eqs. 3-13) as printed, read: method ``adaptive_turnout_paper``.
+
+Kept for comparison. The default ``adaptive_turnout`` (:mod:`.adaptive_ici`) is a redesign with the
+same purpose: this reading leaves features narrower than its window unsmoothed (their curvature is
+high), which lets narrow-patch wear dig grooves in the wear loop, and it loses to a running median on
+noisy curves.
 
 Our reading of the paper (its equations leave several points open; each choice is marked *reading*):
 
@@ -286,9 +291,9 @@ def adaptive_core(g, nm0, ka, km1, km2, kmc, nmin, nmax, h, max_iter):  # pragma
     return out, segs[:nseg]
 
 
-@SMOOTHERS.register("adaptive_turnout")
+@SMOOTHERS.register("adaptive_turnout_paper")
 @dataclass(frozen=True)
-class AdaptiveTurnout:
+class AdaptiveTurnoutPaper:
     """The paper's turnout adaptive filter (Eqs. 3-13); see the module docstring for our reading.
 
     Parameters
@@ -329,7 +334,7 @@ class AdaptiveTurnout:
     hermite: int = 2
     max_iter: int = 30
 
-    name: ClassVar[str] = "adaptive_turnout"
+    name: ClassVar[str] = "adaptive_turnout_paper"
     references: ClassVar[tuple[str, ...]] = (
         "The reproduced paper, section 'Adaptive filtering for turnout', Eqs. (3)-(13).",
         "Savitzky A., Golay M.J.E. (1964) Smoothing and differentiation of data by simplified least "

@@ -51,6 +51,8 @@ def turnout_wear_curve(
     noise: float = 0.03,
     n_bumps: int | None = None,
     step: bool = True,
+    cut_level: tuple[float, float] = (0.4, 1.0),
+    band_start_step: bool = False,
 ) -> SyntheticCurve:
     """Draw one synthetic curve.
 
@@ -70,6 +72,12 @@ def turnout_wear_curve(
         Number of wear bumps (default: 1-3 at random).
     step : bool
         Cut the wear off with a machined step.
+    cut_level : (float, float)
+        The step sits where the wear lies in this range of its maximum (so the step height is drawn
+        from it).
+    band_start_step : bool
+        Also start the worn band abruptly (the end of a contact band): the wear before a point drawn
+        in the first half of the worn band is set to zero.
     """
     x = np.linspace(0.0, width, n)
     k = int(rng.integers(1, 4)) if n_bumps is None else int(n_bumps)
@@ -81,10 +89,15 @@ def turnout_wear_curve(
     edge = None
     if step:
         # The cut sits where the wear is still substantial, so the step is a real feature.
-        cand = np.flatnonzero(truth > 0.4 * truth.max())
+        lo, hi = cut_level
+        cand = np.flatnonzero((truth >= lo * truth.max()) & (truth <= hi * truth.max()))
         edge = int(cand[int(rng.integers(0, cand.size))]) if cand.size else n // 2
         edge = min(max(edge, n // 10), n - n // 10)
         truth[edge:] = 0.0
+    if band_start_step:
+        worn = np.flatnonzero(truth > 0.05 * truth.max())
+        start = int(worn[0] + rng.uniform(0.1, 0.5) * (worn[-1] - worn[0]))
+        truth[:start] = 0.0
     truth *= peak / truth.max()
     band = truth > 1e-3 * peak
     noisy = truth + np.where(band, noise * peak * rng.standard_normal(n), 0.0)

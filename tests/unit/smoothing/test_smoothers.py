@@ -9,11 +9,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from turnout_wear.errors import ScenarioError
-from turnout_wear.smoothing import SMOOTHERS, AdaptiveTurnout, smooth
+from turnout_wear.smoothing import SMOOTHERS, AdaptiveTurnoutPaper, smooth
 from turnout_wear.smoothing.synthetic import edge_position, edge_width, turnout_wear_curve
 
 METHODS = SMOOTHERS.names()
-REQUIRED = {"none", "moving_average", "median", "gaussian", "vondrak", "adaptive_turnout"}
+REQUIRED = {"none", "moving_average", "median", "gaussian", "vondrak", "adaptive_turnout", "adaptive_turnout_paper"}
+ADAPTIVE = ("adaptive_turnout", "adaptive_turnout_paper")
 
 
 def test_all_required_methods_are_registered():
@@ -98,14 +99,15 @@ def _flat_step(rng, n=800, edge=430, sigma_rel=0.03):
     return x, truth, noisy
 
 
-def test_adaptive_keeps_a_step_edge_where_an_equally_smoothing_gaussian_smears_it():
+@pytest.mark.parametrize("method", ADAPTIVE)
+def test_adaptive_keeps_a_step_edge_where_an_equally_smoothing_gaussian_smears_it(method):
     """Machined-cut step + noise: the adaptive filter's edge stays within one grid step and sharp;
     a Gaussian chosen to give the same noise reduction on the plateau smears the edge."""
     rng = np.random.default_rng(5)
     edge = 430
     x, truth, noisy = _flat_step(rng, edge=edge)
     dx = x[1] - x[0]
-    out = smooth(noisy, dx, method="adaptive_turnout")
+    out = smooth(noisy, dx, method=method)
     plateau = slice(60, edge - 40)
     red_a = np.std(out[plateau] - truth[plateau]) / np.std(noisy[plateau] - truth[plateau])
     assert red_a < 0.6  # it does smooth the plateau
@@ -122,28 +124,30 @@ def test_adaptive_keeps_a_step_edge_where_an_equally_smoothing_gaussian_smears_i
     assert w_g >= w_a + 2.0
 
 
-def test_adaptive_on_synthetic_turnout_curves_keeps_edges():
+@pytest.mark.parametrize("method", ADAPTIVE)
+def test_adaptive_on_synthetic_turnout_curves_keeps_edges(method):
     """Over many synthetic turnout curves the edge error stays below one grid step."""
     rng = np.random.default_rng(99)
     for _ in range(12):
         c = turnout_wear_curve(rng, noise=0.03)
-        out = smooth(c.noisy, c.dx, method="adaptive_turnout")
+        out = smooth(c.noisy, c.dx, method=method)
         assert abs(edge_position(out, c.edge_index) - edge_position(c.truth, c.edge_index)) < 1.0
 
 
-def test_adaptive_is_invariant_to_units():
-    """The unit-box normalisation makes the result scale with the data and ignore dx."""
+@pytest.mark.parametrize("method", ADAPTIVE)
+def test_adaptive_is_invariant_to_units(method):
+    """Both adaptive filters scale with the data (normalised by the peak) and ignore dx."""
     rng = np.random.default_rng(3)
     c = turnout_wear_curve(rng)
-    a = smooth(c.noisy, c.dx, method="adaptive_turnout")
-    b = smooth(c.noisy * 1e3, c.dx * 1e3, method="adaptive_turnout")
+    a = smooth(c.noisy, c.dx, method=method)
+    b = smooth(c.noisy * 1e3, c.dx * 1e3, method=method)
     np.testing.assert_allclose(b, a * 1e3, rtol=1e-9, atol=1e-15)
 
 
 def test_adaptive_segment_table_covers_the_record():
     rng = np.random.default_rng(4)
     c = turnout_wear_curve(rng)
-    out, segs = AdaptiveTurnout().run(c.noisy, c.dx)
+    out, segs = AdaptiveTurnoutPaper().run(c.noisy, c.dx)
     assert segs[0, 0] == 0 and segs[-1, 1] == c.noisy.size
     np.testing.assert_array_equal(segs[1:, 0], segs[:-1, 1])
 
@@ -169,7 +173,11 @@ def test_bad_input_is_rejected_with_named_errors():
     with pytest.raises(ValueError, match="widow"):
         smooth([1.0, 2.0, 3.0], 0.1, method="median", widow=5)
     with pytest.raises(ValueError, match="ka"):
-        smooth([1.0, 2.0, 3.0], 0.1, method="adaptive_turnout", ka=1.0)
+        smooth([1.0, 2.0, 3.0], 0.1, method="adaptive_turnout_paper", ka=1.0)
+    with pytest.raises(ValueError, match="gamma"):
+        smooth([1.0, 2.0, 3.0], 0.1, method="adaptive_turnout", gamma=-1.0)
+    with pytest.raises(ValueError, match="max_scale"):
+        smooth([1.0, 2.0, 3.0], 0.1, method="adaptive_turnout", max_scale=1.5)
 
 
 @pytest.mark.parametrize("method", METHODS)
