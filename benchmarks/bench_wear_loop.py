@@ -1,55 +1,87 @@
-"""Time per stage of a wear prediction (dynamics, contact, wear, smoothing, update).
+"""Time per stage of a wear prediction, per route, against the one-process engine in the same run.
 
-Runs the default scenario (or ``--passage quasi_static``) to a short tonnage, prints the wall time of
-each stage and its share of the whole, the time per profile update, and the projected time of the
-full 30 Mt run from the updates per Mt seen so far. The baseline measured in the same run is one
-engine call (one passage on all sections), so the ratios say how many passages' worth each stage costs.
+For each route, the default scenario (or ``--passage quasi_static``) runs to a short tonnage twice:
+with one process (the previous engine: everything in the calling process) and with ``--workers``
+processes sharing every engine call's sections and contact tables (0: the available CPUs). Printed per
+route: the wall time of each stage per update, the time of the first update (which builds the route's
+contact tables) and of the later ones, their ratios, and the 30 Mt total projected as the first update
+plus the later ones' mean times the updates of a full run (``--updates-30Mt``, default from the
+route's last measured full run). The results of both runs are compared bit for bit.
 
-    python benchmarks/bench_wear_loop.py --tonnage-Mt 3 [--passage quasi_static]
+    python benchmarks/bench_wear_loop.py --tonnage-Mt 1 [--routes straight,diverging] [--workers 0]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import tempfile
 import time
 
+import numpy as np
+import xarray as xr
+
 from turnout_wear.simulation.api import run_scenario
-from turnout_wear.simulation.engine import build_run
+from turnout_wear.simulation.engine import warm_up
 from turnout_wear.simulation.scenario import default_scenario
+from turnout_wear.simulation.workers import check_workers
+
+#: Updates of a default 30 Mt run per route (the study runs of README.md; override with --updates-30Mt).
+UPDATES_30MT = {"straight": 89, "diverging": 60}
+
+
+def _run(sc, workers: int, d: str) -> tuple[dict, float, float, np.ndarray]:
+    """Summary, time of the first update (it builds the route's contact tables), mean time of the
+    later ones (s), and the depth array of the run."""
+    marks = []
+
+    def progress(tonnage, n):
+        if not isinstance(n, str):
+            marks.append(time.perf_counter())
+
+    t0 = time.perf_counter()
+    s = run_scenario(sc, d, workers=workers, progress=progress)
+    with xr.open_dataset(f"{d}/results.nc") as ds:
+        depth = ds["depth_mm"].values.copy()
+    first = marks[0] - t0
+    later = (marks[-1] - marks[0]) / (len(marks) - 1) if len(marks) > 1 else first
+    return s, first, later, depth
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--tonnage-Mt", type=float, default=3.0)
+    ap.add_argument("--tonnage-Mt", type=float, default=1.0)
+    ap.add_argument("--routes", default="straight,diverging")
+    ap.add_argument("--workers", type=int, default=0, help="processes of the compared engine (0: automatic)")
     ap.add_argument("--passage", default=None, help="dynamics.model override (multibody | quasi_static)")
+    ap.add_argument("--updates-30Mt", default=None, help="JSON {route: updates} of full runs")
     args = ap.parse_args()
-    over = {"run.tonnage_Mt": args.tonnage_Mt}
-    if args.passage:
-        over["dynamics.model"] = args.passage
-    sc = default_scenario().with_overrides(over)
-
-    setup = build_run(sc)
-    setup.engine.wear_per_passage(setup.sections)  # compile / load the numba caches
-    t0 = time.perf_counter()
-    setup.engine.wear_per_passage(setup.sections)
-    one = time.perf_counter() - t0
-
-    with tempfile.TemporaryDirectory() as d:
-        t0 = time.perf_counter()
-        s = run_scenario(sc, d + "/run")
-        wall = time.perf_counter() - t0
-    st = s["stage_time_s"]
-    total = sum(st.values())
-    print(f"passage model {sc['dynamics.model']}, {len(setup.sections)} sections, {args.tonnage_Mt:g} Mt, "
-          f"{s['n_updates']} updates, wall {wall:.1f} s")
-    print(f"baseline: one engine call (one passage on all sections) {one:.3f} s")
-    for k, v in sorted(st.items(), key=lambda kv: -kv[1]):
-        print(f"  {k:10s} {v:8.2f} s  {100 * v / total:5.1f} %  {v / one:6.1f} x baseline")
-    per_update = wall / max(s["n_updates"], 1)
-    projected = wall * 30.0 / args.tonnage_Mt
-    print(f"time per update {per_update:.2f} s; projected 30 Mt run {projected / 60:.1f} min "
-          "(updates per Mt fall as the profiles conform, so this is an upper estimate)")
+    updates = dict(UPDATES_30MT, **(json.loads(args.updates_30Mt) if args.updates_30Mt else {}))
+    n_workers = check_workers(args.workers)
+    warm_up()
+    for route in args.routes.split(","):
+        over = {"run.tonnage_Mt": args.tonnage_Mt, "turnout.route": route}
+        if args.passage:
+            over["dynamics.model"] = args.passage
+        sc = default_scenario().with_overrides(over)
+        with tempfile.TemporaryDirectory() as d:
+            run_scenario(sc.with_overrides({"run.tonnage_Mt": 0.01}), d + "/warm", workers=1)  # numba caches
+            base, f_base, t_base, d_base = _run(sc, 1, d + "/one")
+            new, f_new, t_new, d_new = _run(sc, n_workers, d + "/many")
+        same = np.array_equal(d_base, d_new, equal_nan=True)
+        print(f"\n{route} route, {sc['dynamics.model']} passages, {args.tonnage_Mt:g} Mt, "
+              f"{base['n_updates']} updates; results bit-identical: {same}")
+        print(f"  {'stage':10s} {'1 process':>12s} {f'{n_workers} processes':>14s}   (s per update)")
+        nb, nn = max(base["n_updates"], 1), max(new["n_updates"], 1)
+        for k in sorted(base["stage_time_s"], key=lambda k: -base["stage_time_s"][k]):
+            print(f"  {k:10s} {base['stage_time_s'][k] / nb:12.2f} {new['stage_time_s'].get(k, 0.0) / nn:14.2f}")
+        print(f"  {'first':10s} {f_base:12.2f} {f_new:14.2f}   ratio {f_base / f_new:.2f}x  (builds the tables)")
+        print(f"  {'later':10s} {t_base:12.2f} {t_new:14.2f}   ratio {t_base / t_new:.2f}x")
+        u = updates.get(route)
+        if u:
+            pb, pn = f_base + (u - 1) * t_base, f_new + (u - 1) * t_new
+            print(f"  projected 30 Mt ({u} updates): {pb / 60:.1f} min with 1 process, "
+                  f"{pn / 60:.1f} min with {n_workers}")
 
 
 if __name__ == "__main__":

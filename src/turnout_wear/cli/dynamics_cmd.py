@@ -66,8 +66,10 @@ def _plot(ds, outdir: Path) -> list[Path]:
                    "(x_m, left_y_mm, left_z_mm, right_y_mm, right_z_mm).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random phases of a synthesised irregularity.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
+@click.option("--workers", type=click.IntRange(0, 256), default=0, show_default=True,
+              help="Processes building the route's contact tables (0: the available CPUs, at most 4).")
 def dynamics(route, speed_kmh, model, out, plot_dir, vehicle, cars, turnout, tables, creep_law, mu, dt, dt_out,
-             t_end, irregularity, seed, quiet):
+             t_end, irregularity, seed, quiet, workers):
     """Run the CRH380A-type unit over a turnout route; save time histories as NetCDF."""
     from tqdm import tqdm
 
@@ -81,7 +83,11 @@ def dynamics(route, speed_kmh, model, out, plot_dir, vehicle, cars, turnout, tab
     train = load_train(vehicle)
     if not 1 <= cars <= train.n_cars:
         raise ScenarioError("cars", f"must be between 1 and {train.n_cars}, got {cars}")
-    setup = route_setup(route, turnout=turnout, tables=tables)
+    from turnout_wear.simulation.workers import check_workers, fork_map
+
+    n_workers = check_workers(workers)
+    setup = route_setup(route, turnout=turnout, tables=tables,
+                        map_fn=lambda fn, items: fork_map(fn, items, n_workers))
     V = speed_kmh / 3.6
     length_train = cars * train.vehicle.geometry.car_length
     if t_end is None:

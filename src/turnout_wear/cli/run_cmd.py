@@ -42,7 +42,10 @@ def _progress_bar(total_Mt: float, desc: str):
 @click.option("--force", is_flag=True, help="Overwrite an existing run directory.")
 @click.option("--tonnage-Mt", "tonnage", type=float, default=None, help="Override run.tonnage_Mt.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
-def run(scenario, out_dir, resume_dir, force, tonnage, quiet):
+@click.option("--workers", type=click.IntRange(0, 256), default=0, show_default=True,
+              help="Processes sharing each passage's sections and contact tables (0: the available CPUs, "
+                   "at most 4). Results do not depend on it.")
+def run(scenario, out_dir, resume_dir, force, tonnage, quiet, workers):
     """Predict rail wear for SCENARIO (default: the built-in CN18 study, straight route, 350 km/h, 30 Mt)."""
     from turnout_wear.simulation.api import run_scenario
 
@@ -63,7 +66,8 @@ def run(scenario, out_dir, resume_dir, force, tonnage, quiet):
         total = sc["run.tonnage_Mt"]
     bar, update = (None, None) if quiet else _progress_bar(total, "wear")
     try:
-        summary = run_scenario(sc, out, force=force, resume=resume_dir is not None, progress=update)
+        summary = run_scenario(sc, out, force=force, resume=resume_dir is not None, progress=update,
+                               workers=workers)
     finally:
         if bar is not None:
             bar.close()

@@ -62,7 +62,7 @@ def _kappa_from_turnout(turnout, route: str):
     return np.array(s), np.array([0.0, k, k, 0.0])
 
 
-def _geometry_tables(turnout, route: str, y: np.ndarray, dx: float):
+def _geometry_tables(turnout, route: str, y: np.ndarray, dx: float, map_fn=None):
     """Measured-profile turnout tables from the geometry stage, or None if it does not provide them."""
     try:
         from turnout_wear.contact.geometry import WheelsetGeometry
@@ -75,7 +75,7 @@ def _geometry_tables(turnout, route: str, y: np.ndarray, dx: float):
     x = np.arange(0.0, length + 1e-9, dx)
     # one potential contact per rail component and wheel zone, slots of consistent identity, refined
     # in the switch and frog transfer zones (the legacy turnout_tables number points per node)
-    return component_route_tables(turnout, route, ws, x, y)
+    return component_route_tables(turnout, route, ws, x, y, map_fn=map_fn)
 
 
 def _plain_tables():
@@ -87,7 +87,8 @@ def _plain_tables():
         return None
 
 
-def route_setup(route: str, turnout: str = "CN18", tables: str = "auto", y=None, dx: float = 0.5) -> RouteSetup:
+def route_setup(route: str, turnout: str = "CN18", tables: str = "auto", y=None, dx: float = 0.5,
+                map_fn=None) -> RouteSetup:
     """Tables and curvature for ``route`` through the built-in turnout.
 
     Parameters
@@ -103,6 +104,9 @@ def route_setup(route: str, turnout: str = "CN18", tables: str = "auto", y=None,
         Lateral grid of the tables (m).
     dx : float
         Longitudinal spacing of table sections (m).
+    map_fn : callable, optional
+        ``map_fn(fn, items) -> list``: how the tables of many sections are computed (e.g. a parallel
+        map); default serial.
     """
     if route not in ROUTES:
         raise ScenarioError("route", f"unknown route {route!r} (valid: {', '.join(ROUTES)})")
@@ -116,7 +120,7 @@ def route_setup(route: str, turnout: str = "CN18", tables: str = "auto", y=None,
     else:
         kappa = route_curvature(route)
         length = float(kappa[0][-1]) if route == "diverging" else 69.0
-    st = _geometry_tables(to, route, y, dx) if (to is not None and tables == "auto") else None
+    st = _geometry_tables(to, route, y, dx, map_fn) if (to is not None and tables == "auto") else None
     if st is not None:
         return RouteSetup(st, kappa, float(st.x[0]), float(st.x[-1]), f"{turnout} {route}: LMA on turnout rails")
     if tables == "auto":

@@ -83,6 +83,7 @@ def run_scenario(
     resume: bool = False,
     progress: Callable[[float, int], None] | None = None,
     engine_factory=None,
+    workers: int | None = None,
 ) -> dict:
     """Run a wear prediction and write its run directory; returns the summary (``summary.json``).
 
@@ -99,17 +100,24 @@ def run_scenario(
         ``progress(0.0, text)`` says what the run is preparing (``text`` a string).
     engine_factory : callable, optional
         ``engine_factory(scenario) -> RunSetup``; default :func:`turnout_wear.simulation.engine.build_run`.
+    workers : int, optional
+        Processes sharing each engine call (sections and contact tables); None or 0: the available
+        CPUs, at most 4 (:func:`turnout_wear.simulation.workers.default_workers`). The results do not
+        depend on it (bit-identical), so it is not part of the scenario.
     """
+    from turnout_wear.simulation.workers import check_workers
+
+    n_workers = check_workers(workers)
     out = Path(out_dir)
     _check_dir(out, force, resume)
     lock = _lock_dir(out)
     try:
-        return _run_locked(scenario, out, force, resume, progress, engine_factory)
+        return _run_locked(scenario, out, force, resume, progress, engine_factory, n_workers)
     finally:
         lock.close()
 
 
-def _run_locked(scenario, out: Path, force: bool, resume: bool, progress, engine_factory) -> dict:
+def _run_locked(scenario, out: Path, force: bool, resume: bool, progress, engine_factory, workers: int = 1) -> dict:
     _prepare_dir(out, force, resume)
     if resume:
         scenario = load_scenario(out / "scenario.toml")
@@ -125,6 +133,8 @@ def _run_locked(scenario, out: Path, force: bool, resume: bool, progress, engine
     if progress is not None:
         progress(0.0, "building the turnout sections")
     setup = engine_factory(scenario)
+    if hasattr(setup.engine, "workers"):
+        setup.engine.workers = workers
     if progress is not None:
         # the first passage compiles or loads the numba kernels and builds the route's contact tables
         progress(0.0, "first passage: compiling kernels (first run on a machine) and building contact tables")
@@ -169,6 +179,7 @@ def _run_locked(scenario, out: Path, force: bool, resume: bool, progress, engine
         "models": setup.models,
         "references": setup.references,
         "stage_time_s": result.stage_time_s,
+        "workers": workers,
         "stopped_reason": result.stopped_reason,
         "notes": setup.notes,
     }

@@ -41,6 +41,7 @@ from turnout_wear.simulation.passage import (
 )
 from turnout_wear.simulation.scenario import Scenario, build_model, load_wheel, model_parameter_keys
 from turnout_wear.simulation.state import ComponentState, SectionState
+from turnout_wear.simulation.workers import fork_map
 
 #: Default reported section of each route (the sections the paper measured).
 DEFAULT_REPORTED = {"straight": "straight_4821", "diverging": "curved_7927"}
@@ -221,6 +222,9 @@ class WearEngine:
         # normal patches of the current passage, keyed by contact point and load: the quasi-static
         # model gives powered and trailer wheelsets the same points and loads
         self._patch_cache: dict = {}
+        #: Processes sharing the independent pieces of one engine call (sections, tables), the caller
+        #: included; results are bit-identical for any number (:mod:`turnout_wear.simulation.workers`).
+        self.workers = 1
 
     def track_section(self, left: SectionState, right: SectionState):
         from turnout_wear.contact.geometry import TrackSection
@@ -246,11 +250,31 @@ class WearEngine:
         timings["dynamics"] += time.perf_counter() - t0
         depth = {s.name: [np.zeros(c.base.n_points) for c in s.components] for s in sections}
         info = {"patches": 0, "contacts_missing": 0}
-        for ix, x in enumerate(xs):
-            pair = by_x[x]
+
+        def wear_at(ix: int):
+            """Raw wear of the wheel passes at position ``xs[ix]`` (its two sections only)."""
+            pair = by_x[xs[ix]]
+            d = {s.name: [np.zeros(c.base.n_points) for c in s.components] for s in pair.values()}
+            t = {"contact": 0.0, "wear": 0.0}
+            inf = {"patches": 0, "contacts_missing": 0}
             section = self.track_section(pair["left"], pair["right"])
             for wp_pair in passes[ix]:
-                self._wear_of_wheelset(section, pair, wp_pair, depth, timings, info)
+                self._wear_of_wheelset(section, pair, wp_pair, d, t, inf)
+            return d, t, inf
+
+        t0 = time.perf_counter()
+        cpu = {"contact": 0.0, "wear": 0.0}
+        for d, t, inf in fork_map(wear_at, range(xs.size), self.workers):
+            depth.update(d)
+            for k, v in t.items():
+                cpu[k] += v
+            for k, v in inf.items():
+                info[k] = info.get(k, 0) + v
+        # with several workers the stages overlap: share the wall time in proportion to their CPU time
+        wall = time.perf_counter() - t0
+        busy = cpu["contact"] + cpu["wear"]
+        for k in cpu:
+            timings[k] += wall * cpu[k] / busy if busy > 0 else 0.0
         t0 = time.perf_counter()
         for s in sections:
             for j, c in enumerate(s.components):
@@ -654,16 +678,22 @@ class MultibodyPassage:
         def new_table(x):
             return ct.component_table(engine.wheelset, turnout_section(engine.turnout, x, engine.route), TABLE_Y)
 
+        def pmap(fn, items):
+            return fork_map(fn, items, engine.workers)
+
         if self._plain is None:
             length = float(engine.turnout.route_length(engine.route))
             grid = [float(x) for x in np.arange(0.0, length + 1e-9, TABLE_DX)]
-            base = {x: new_table(x) for x in sorted(set(grid) | {float(x) for x in xs})}
-            self._plain = ct.refined_positions(base, new_table)
-        worn = {}
-        for x in xs:
+            keys = sorted(set(grid) | {float(x) for x in xs})
+            base = dict(zip(keys, pmap(new_table, keys), strict=True))
+            self._plain = ct.refined_positions(base, new_table, map_fn=pmap)
+
+        def worn_table(x):
             sec = engine.track_section(by_x[x]["left"], by_x[x]["right"])
             labels = tuple(tuple(c.label for c in by_x[x][s].components) for s in ("left", "right"))
-            worn[float(x)] = ct.component_table(engine.wheelset, sec, TABLE_Y, labels=labels)
+            return ct.component_table(engine.wheelset, sec, TABLE_Y, labels=labels)
+
+        worn = dict(zip((float(x) for x in xs), pmap(worn_table, list(xs)), strict=True))
         for x in worn:
             if x not in self._plain:  # worn sections the cache has not seen: their new-profile table
                 self._plain[x] = new_table(x)

@@ -366,15 +366,16 @@ def run_case(case_id: str, scenario: Scenario, case_dir: str, action: str, engin
     from turnout_wear.simulation.api import run_scenario
 
     d = Path(case_dir)
-    # one case at a time per process: workers with several threads stay safe (pyplot is not thread-safe)
+    # one case at a time per process: workers with several threads stay safe (pyplot is not thread-safe);
+    # one process per case too (workers=1): the sweep's workers already share the cores
     with _CASE_LOCK:
         try:
             factory = resolve_engine_factory(engine_factory)
             warm_up_worker(engine_factory)
             if action == "resume":
-                summary = run_scenario(None, d, resume=True, engine_factory=factory)
+                summary = run_scenario(None, d, resume=True, engine_factory=factory, workers=1)
             else:
-                summary = run_scenario(scenario, d, force=True, engine_factory=factory)
+                summary = run_scenario(scenario, d, force=True, engine_factory=factory, workers=1)
             (d / "error.txt").unlink(missing_ok=True)
             return {"id": case_id, "status": "complete", "summary": summary}
         except Exception as exc:

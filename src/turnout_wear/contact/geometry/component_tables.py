@@ -465,7 +465,8 @@ def needs_refinement(a: ComponentTable, b: ComponentTable, jump: float = REFINE_
     return False
 
 
-def refined_positions(tables: dict, make, dx: float = REFINE_DX, jump: float = REFINE_GAP_JUMP) -> dict:
+def refined_positions(tables: dict, make, dx: float = REFINE_DX, jump: float = REFINE_GAP_JUMP,
+                      map_fn=None) -> dict:
     """Add sections inside the cells that :func:`needs_refinement` flags (one pass).
 
     Parameters
@@ -476,6 +477,9 @@ def refined_positions(tables: dict, make, dx: float = REFINE_DX, jump: float = R
         ``make(x) -> ComponentTable`` for a new position.
     dx : float
         Largest spacing inside a refined cell (m).
+    map_fn : callable, optional
+        ``map_fn(make, positions) -> list of tables`` in the order of ``positions`` (e.g. a parallel
+        map); default: the built-in serial map.
 
     Returns
     -------
@@ -484,12 +488,14 @@ def refined_positions(tables: dict, make, dx: float = REFINE_DX, jump: float = R
     """
     xs = sorted(tables)
     out = dict(tables)
+    new: list[float] = []
     for xa, xb in zip(xs[:-1], xs[1:]):
         if xb - xa <= 1.01 * dx or not needs_refinement(tables[xa], tables[xb], jump):
             continue
         n = int(math.ceil((xb - xa) / dx))
-        for xx in np.linspace(xa, xb, n + 1)[1:-1]:
-            out[float(xx)] = make(float(xx))
+        new.extend(float(xx) for xx in np.linspace(xa, xb, n + 1)[1:-1])
+    made = map_fn(make, new) if map_fn is not None else [make(x) for x in new]
+    out.update(zip(new, made, strict=True))
     return out
 
 
@@ -524,16 +530,18 @@ def wear_corrected(new: ComponentTable, corr: list) -> ComponentTable:
 
 
 def component_route_tables(turnout, route: str, wheelset: WheelsetGeometry, x, y=None,
-                           refine_dx: float = REFINE_DX, **kw) -> ComponentStackedTables:
+                           refine_dx: float = REFINE_DX, map_fn=None, **kw) -> ComponentStackedTables:
     """Component tables along a turnout route at positions ``x`` (m), refined where the geometry
-    changes fast (switch and frog transfer zones, see :func:`refined_positions`)."""
+    changes fast (switch and frog transfer zones, see :func:`refined_positions`). ``map_fn(make,
+    positions)`` may compute the tables of a list of positions (e.g. in parallel), in order."""
     from turnout_wear.contact.geometry.tables import turnout_section
 
     def make(xx):
         return component_table(wheelset, turnout_section(turnout, float(xx), route), y, **kw)
 
-    tabs = {float(xx): make(xx) for xx in np.asarray(x, float)}
+    xs = [float(xx) for xx in np.asarray(x, float)]
+    tabs = dict(zip(xs, map_fn(make, xs) if map_fn is not None else [make(xx) for xx in xs], strict=True))
     if refine_dx > 0:
-        tabs = refined_positions(tabs, make, refine_dx)
+        tabs = refined_positions(tabs, make, refine_dx, map_fn=map_fn)
     order = sorted(tabs)
     return stack_components(np.asarray(order), [tabs[xx] for xx in order])
