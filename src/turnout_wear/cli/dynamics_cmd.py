@@ -9,10 +9,7 @@ import click
 
 def _plot(ds, outdir: Path) -> list[Path]:
     """A few overview figures (lateral displacement, wheel loads, Y/Q) against the route position."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from turnout_wear.plotting import subplots
 
     outdir.mkdir(parents=True, exist_ok=True)
     files = []
@@ -23,7 +20,7 @@ def _plot(ds, outdir: Path) -> list[Path]:
         ("Y_over_Q", "derailment quotient Y/Q", "wheel"),
     )
     for var, ylabel, dim in panels:
-        fig, ax = plt.subplots(figsize=(8, 4))
+        fig, ax = subplots(figsize=(8, 4))
         vals = ds[var].values
         labels = ds[dim].values
         for j in range(min(4 if dim == "wheelset" else 4, vals.shape[1])):
@@ -37,7 +34,6 @@ def _plot(ds, outdir: Path) -> list[Path]:
         f = outdir / f"{var}.png"
         fig.tight_layout()
         fig.savefig(f, dpi=120)
-        plt.close(fig)
         files.append(f)
     return files
 

@@ -179,12 +179,9 @@ def _markdown(table: list[dict], curves: list[dict], setup: CompareSetup) -> str
 
 
 def _plot(curves: list[dict], path: Path, yw_mm: float) -> None:
-    import matplotlib
+    from turnout_wear.plotting import subplots
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    fig, axes = subplots(1, 3, figsize=(13, 4))
     for ax, kind, comp, xl in ((axes[0], "long", "Fx_N", "xi (-)"), (axes[1], "lat", "Fy_N", "eta (-)"),
                                (axes[2], "spin", "Fy_N", "phi (rad/m)")):
         for label in TANGENTIALS:
@@ -198,7 +195,6 @@ def _plot(curves: list[dict], path: Path, yw_mm: float) -> None:
     axes[0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def compare_contact(out_dir, setup: CompareSetup | None = None) -> dict[str, Path]:

@@ -24,9 +24,8 @@ import math
 
 import numpy as np
 
+from turnout_wear.contact.geometry.kernels import K_SLOTS
 from turnout_wear.contact.geometry.tables import StackedTables
-
-K_SLOTS = 3
 
 
 def _empty(ny: int) -> dict[str, np.ndarray]:

@@ -3,10 +3,9 @@
 Uses the turnout stage (``turnout_wear.turnout.builtin_turnout``) for the route curvature and the
 contact-geometry stage for the tables of LMA wheels on the turnout's rails: per-component tables with
 slots of consistent identity, refined in the switch and frog transfer zones
-(:func:`turnout_wear.contact.geometry.component_tables.component_route_tables`). Until the geometry stage
-provides them, the tables fall back to LMA on CHN60 1:40 plain track (:mod:`turnout_wear.dynamics.geometry_bridge`),
-or to the analytic two-circle model of :mod:`turnout_wear.dynamics.analytic_tables` (no flange); the
-label says which.
+(:func:`turnout_wear.contact.geometry.component_tables.component_route_tables`); ``tables="analytic"``
+uses the analytic two-circle model of :mod:`turnout_wear.dynamics.analytic_tables` (no flange, no
+switch or frog) instead; the label says which.
 """
 
 from __future__ import annotations
@@ -16,7 +15,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from turnout_wear.dynamics.analytic_tables import arc_tables
-from turnout_wear.dynamics.track import route_curvature
 from turnout_wear.errors import ScenarioError
 
 ROUTES = ("straight", "diverging")
@@ -46,10 +44,8 @@ class RouteSetup:
 
 
 def _turnout(name: str):
-    try:
-        from turnout_wear.turnout import builtin_turnout
-    except ImportError:
-        return None
+    from turnout_wear.turnout import builtin_turnout
+
     return builtin_turnout(name)
 
 
@@ -63,28 +59,17 @@ def _kappa_from_turnout(turnout, route: str):
 
 
 def _geometry_tables(turnout, route: str, y: np.ndarray, dx: float, map_fn=None):
-    """Measured-profile turnout tables from the geometry stage, or None if it does not provide them."""
-    try:
-        from turnout_wear.contact.geometry import WheelsetGeometry
-        from turnout_wear.contact.geometry.component_tables import component_route_tables
-        from turnout_wear.profiles import builtin_profile
-    except ImportError:
-        return None
+    """Measured-profile turnout tables from the geometry stage."""
+    from turnout_wear.contact.geometry import WheelsetGeometry
+    from turnout_wear.contact.geometry.component_tables import component_route_tables
+    from turnout_wear.profiles import builtin_profile
+
     ws = WheelsetGeometry(builtin_profile("LMA"))
     length = float(turnout.route_length(route))
     x = np.arange(0.0, length + 1e-9, dx)
     # one potential contact per rail component and wheel zone, slots of consistent identity, refined
     # in the switch and frog transfer zones (the legacy turnout_tables number points per node)
     return component_route_tables(turnout, route, ws, x, y, map_fn=map_fn)
-
-
-def _plain_tables():
-    try:
-        from turnout_wear.dynamics.geometry_bridge import plain_track_tables
-
-        return plain_track_tables("LMA", "CHN60")
-    except ImportError:
-        return None
 
 
 def route_setup(route: str, turnout: str = "CN18", tables: str = "auto", y=None, dx: float = 0.5,
@@ -97,9 +82,8 @@ def route_setup(route: str, turnout: str = "CN18", tables: str = "auto", y=None,
     turnout : str
         Built-in turnout name.
     tables : {"auto", "analytic"}
-        ``auto``: the geometry stage's turnout tables if it provides them, else LMA on CHN60 plain-track
-        tables from its contact search, else analytic;
-        ``analytic``: always the two-circle plain-track tables.
+        ``auto``: the geometry stage's tables of the LMA wheel on the turnout's rails;
+        ``analytic``: the two-circle plain-track tables.
     y : array_like, optional
         Lateral grid of the tables (m).
     dx : float
@@ -114,21 +98,10 @@ def route_setup(route: str, turnout: str = "CN18", tables: str = "auto", y=None,
         raise ScenarioError("tables", f"unknown tables {tables!r} (valid: auto, analytic)")
     y = DEFAULT_Y if y is None else np.asarray(y, float)
     to = _turnout(turnout)
-    if to is not None:
-        kappa = _kappa_from_turnout(to, route)
-        length = float(to.route_length(route))
-    else:
-        kappa = route_curvature(route)
-        length = float(kappa[0][-1]) if route == "diverging" else 69.0
-    st = _geometry_tables(to, route, y, dx, map_fn) if (to is not None and tables == "auto") else None
-    if st is not None:
-        return RouteSetup(st, kappa, float(st.x[0]), float(st.x[-1]), f"{turnout} {route}: LMA on turnout rails")
+    kappa = _kappa_from_turnout(to, route)
     if tables == "auto":
-        plain = _plain_tables()
-        if plain is not None:
-            label = ("LMA on CHN60 1:40 plain-track tables (contact search; no switch/frog); "
-                     f"curvature of {turnout if to is not None else 'paper'} {route} route")
-            return RouteSetup(plain, kappa, 0.0, length, label)
+        st = _geometry_tables(to, route, y, dx, map_fn)
+        return RouteSetup(st, kappa, float(st.x[0]), float(st.x[-1]), f"{turnout} {route}: LMA on turnout rails")
     label = ("analytic two-circle tables (plain track, no switch/frog, no flange); "
-             f"curvature of {turnout if to is not None else 'paper'} {route} route")
-    return RouteSetup(arc_tables(y=y), kappa, 0.0, length, label)
+             f"curvature of {turnout} {route} route")
+    return RouteSetup(arc_tables(y=y), kappa, 0.0, float(to.route_length(route)), label)

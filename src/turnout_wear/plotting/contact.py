@@ -7,16 +7,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from turnout_wear.plotting import subplots
 
 
 def plot_contact_pairs(table, wheelset, section, path, side: str = "right", title: str = "",
@@ -38,13 +32,12 @@ def plot_contact_pairs(table, wheelset, section, path, side: str = "right", titl
         Output image file.
     side : {"left", "right"}
     """
-    plt = _plt()
     from turnout_wear.contact.geometry.kernels import F_ACTIVE, F_GAP, F_UR, F_YW, F_ZR
 
     k = 0 if side == "left" else 1
     comps = section.canted(side)
     wheel = wheelset.left if side == "left" else wheelset.wheel
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 5.5), gridspec_kw={"width_ratios": [1.4, 1]})
+    fig, (ax, ax2) = subplots(1, 2, figsize=(13, 5.5), gridspec_kw={"width_ratios": [1.4, 1]})
     for i, c in enumerate(comps):
         ax.plot(c.y * 1e3, c.z * 1e3, lw=1.5, label=f"rail component {i}" + (f" ({c.name})" if c.name else ""))
     # the wheel at its centred position, taping line above the side frame origin offset
@@ -52,7 +45,7 @@ def plot_contact_pairs(table, wheelset, section, path, side: str = "right", titl
     dw = wheelset.flange_back / 2 + wheelset.taping(side)
     u_shift = dw - off
     ax.plot((wheel.y + u_shift) * 1e3, wheel.z * 1e3 + wheel_lift_mm, "k", lw=1.2, label=f"wheel {wheel.name}")
-    cmap = plt.get_cmap("coolwarm")
+    cmap = matplotlib.colormaps["coolwarm"]
     ys = table.y
     norm = (ys - ys.min()) / max(np.ptp(ys), 1e-12)
     f = table.fields[:, k]
@@ -70,7 +63,7 @@ def plot_contact_pairs(table, wheelset, section, path, side: str = "right", titl
     ax.set_ylim(-25, wheel_lift_mm + 10)
     ax.legend(fontsize=7, loc="lower right")
     ax.set_title(title or f"contact point pairs, {side} wheel (colour: shift y)")
-    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(ys.min() * 1e3, ys.max() * 1e3))
+    sm = matplotlib.cm.ScalarMappable(cmap=cmap, norm=matplotlib.colors.Normalize(ys.min() * 1e3, ys.max() * 1e3))
     fig.colorbar(sm, ax=ax, label="wheelset shift y (mm)", shrink=0.7)
     ax2.plot(ys * 1e3, table.delta_r * 1e3, "k", label="delta r (mm)")
     ax2.set_xlabel("wheelset lateral shift y (mm, + to the left)")
@@ -87,14 +80,13 @@ def plot_contact_pairs(table, wheelset, section, path, side: str = "right", titl
     ax2.legend(loc="upper left", fontsize=7)
     ax3.legend(loc="lower right", fontsize=7)
     ax2.grid(alpha=0.3)
-    return _save(plt, fig, path)
+    return _save(fig, path)
 
 
 def plot_geometry_curves(table, path, title: str = "") -> Path:
     """Rolling radius difference, contact angles and contact positions against the shift (mm, deg)."""
-    plt = _plt()
     ys = table.y * 1e3
-    fig, axs = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    fig, axs = subplots(2, 2, figsize=(11, 7), sharex=True)
     axs[0, 0].plot(ys, table.delta_r * 1e3, "k")
     axs[0, 0].set_ylabel("delta r = r_left - r_right (mm)")
     ang = np.degrees(table.angle)
@@ -114,14 +106,13 @@ def plot_geometry_curves(table, path, title: str = "") -> Path:
         a.set_xlabel("wheelset lateral shift y (mm, + to the left)")
     if title:
         fig.suptitle(title)
-    return _save(plt, fig, path)
+    return _save(fig, path)
 
 
-def _save(plt, fig, path) -> Path:
+def _save(fig, path) -> Path:
     """Lay out, write (creating the folder) and close a figure; returns the path."""
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
-    plt.close(fig)
     return path

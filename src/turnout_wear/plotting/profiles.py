@@ -24,13 +24,10 @@ def plot_profiles(profiles, out=None, *, title: str | None = None, show_kinks: b
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from turnout_wear.plotting import subplots
 
     items = [profiles] if hasattr(profiles, "kind") else list(profiles)
-    fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
+    fig, ax = subplots(figsize=(8, 4.5), constrained_layout=True)
     for p in items:
         label = f"{p.name or 'profile'} ({p.kind})"
         (line,) = ax.plot(p.y * 1e3, p.z * 1e3, lw=1.4, label=label)

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from turnout_wear.plotting import subplots
+
 #: Outputs drawn, with their axis label.
 OUTPUTS = {
     "max_depth_mm": "maximum wear depth (mm)",
@@ -23,15 +25,6 @@ OUTPUTS = {
 
 
 _STYLES = ("-", "--", ":", "-.")
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _by_case(ds, keys: list[str]):
@@ -79,11 +72,10 @@ def _series(st, output: str, sec_index: int, cases: list[int]):
 
 def plot_output_vs_key(ds, keys: list[str], output: str, key: str, path: Path) -> Path:
     """One figure: ``output`` against ``key``, one panel per section; returns ``path``."""
-    plt = _plt()
     st = _by_case(ds, keys).transpose("section", "interval", "case")
     x, cats = _xpos(np.asarray(st[key].values))
     sections = [str(s) for s in ds["section"].values]
-    fig, axes = plt.subplots(1, len(sections), figsize=(5.2 * len(sections), 4), squeeze=False)
+    fig, axes = subplots(1, len(sections), figsize=(5.2 * len(sections), 4), squeeze=False)
     groups = _groups(st, key, keys)
     for j, (ax, sec) in enumerate(zip(axes[0], sections)):
         n_lines = 0
@@ -105,7 +97,6 @@ def plot_output_vs_key(ds, keys: list[str], output: str, key: str, path: Path) -
     fig.suptitle(f"{ds.attrs.get('sweep_name', 'sweep')}: {output} against {key}", fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 

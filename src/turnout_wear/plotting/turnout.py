@@ -25,12 +25,9 @@ def plot_section(section, out=None, *, title: str | None = None):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
+    from turnout_wear.plotting import subplots
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(8, 4.2), constrained_layout=True)
+    fig, ax = subplots(figsize=(8, 4.2), constrained_layout=True)
     _draw(ax, section)
     text = f"{section.route} route, {section.side} side, x = {section.x * 1e3:.0f} mm"
     if section.top_width is not None:
@@ -68,11 +65,9 @@ def plot_switch_panel(
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
+
+    from turnout_wear.plotting import subplots
 
     rail = turnout.rails(route)["point" if frog else "switch"]
     if xs is None:
@@ -84,7 +79,7 @@ def plot_switch_panel(
             xs += [rail.tip + ns.x for ns in turnout.design.named_sections.values() if ns.rail == wanted]
         xs = sorted(set(float(x) for x in xs))
     side = turnout.guided_side(route)
-    fig, ax = plt.subplots(figsize=(8, 1.2 + 0.62 * len(xs)), constrained_layout=True)
+    fig, ax = subplots(figsize=(8, 1.2 + 0.62 * len(xs)), constrained_layout=True)
     for i, x in enumerate(xs):
         sec = turnout.section(x, route, side)
         dz = i * step
@@ -119,13 +114,11 @@ def plot_carrying(maps: dict, out=None, *, marks: dict | None = None):
     marks : dict, optional
         Route -> {label: x (m)} drawn as vertical lines (measured sections, key sections).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
 
-    fig, axes = plt.subplots(len(maps), 1, figsize=(9, 2.8 * len(maps) + 0.6), constrained_layout=True,
+    from turnout_wear.plotting import subplots
+
+    fig, axes = subplots(len(maps), 1, figsize=(9, 2.8 * len(maps) + 0.6), constrained_layout=True,
                              squeeze=False)
     im = None
     for ax, (route, m) in zip(axes[:, 0], maps.items()):

@@ -26,14 +26,12 @@ def plot_validation(report, path: str | Path, dpi: int = 150) -> Path:
     Path
         The file written.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
+    from turnout_wear.plotting import subplots
+
     path = Path(path)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
+    fig, (ax1, ax2) = subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
     r = report
     x = r.y if r.abscissa == "y" else r.s
     ax1.axvspan(r.grid[0] * 1e3, r.grid[-1] * 1e3, color="0.92", label="comparison grid")
@@ -83,5 +81,4 @@ def plot_validation(report, path: str | Path, dpi: int = 150) -> Path:
     ax2.legend(fontsize=8)
     ax2.grid(alpha=0.3)
     fig.savefig(path, dpi=dpi)
-    plt.close(fig)
     return path

@@ -16,14 +16,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from turnout_wear.plotting import subplots
 
 
 def magnification(max_depth_mm: float) -> float:
@@ -39,7 +32,6 @@ def plot_section(ds: xr.Dataset, entries: list[str], label: str, directory: Path
     """Write the four figures of one section with all its rail components (``entries``): new and worn
     profile with the wear magnified (factor in the title), wear depth across the head at every snapshot,
     maximum depth against tonnage, wear rate per interval. Returns their paths."""
-    plt = _plt()
     t = ds["tonnage_Mt"].values
     safe = re.sub(r"[^A-Za-z0-9_.-]+", "_", str(label))
     comps = []
@@ -53,7 +45,7 @@ def plot_section(ds: xr.Dataset, entries: list[str], label: str, directory: Path
     colours = ["C3", "C0", "C2", "C1"]
     paths = []
 
-    fig, ax = plt.subplots(figsize=(7.5, 4))
+    fig, ax = subplots(figsize=(7.5, 4))
     for (name, sel, ok), col in zip(comps, colours):
         y, z = sel["y_mm"].values[ok], sel["z_new_mm"].values[ok]
         d = np.nan_to_num(sel["depth_mm"].isel(tonnage_Mt=-1).values[ok])
@@ -73,7 +65,7 @@ def plot_section(ds: xr.Dataset, entries: list[str], label: str, directory: Path
     ax.grid(alpha=0.3)
     paths.append(_save(fig, directory / f"{safe}_profiles.png"))
 
-    fig, ax = plt.subplots(figsize=(7.5, 4))
+    fig, ax = subplots(figsize=(7.5, 4))
     for (name, sel, ok), col in zip(comps, colours):
         y = sel["y_mm"].values[ok]
         for k in range(1, len(t)):
@@ -86,7 +78,7 @@ def plot_section(ds: xr.Dataset, entries: list[str], label: str, directory: Path
     ax.grid(alpha=0.3)
     paths.append(_save(fig, directory / f"{safe}_depth.png"))
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = subplots(figsize=(6, 4))
     for (name, sel, _), col in zip(comps, colours):
         ax.plot(t, sel["max_depth_mm"].values, "o-", color=col, label=name)
     ax.set_xlabel("tonnage (Mt)")
@@ -96,7 +88,7 @@ def plot_section(ds: xr.Dataset, entries: list[str], label: str, directory: Path
     ax.grid(alpha=0.3)
     paths.append(_save(fig, directory / f"{safe}_depth_vs_tonnage.png"))
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = subplots(figsize=(6, 4))
     if len(t) > 1:
         width = 0.8 / max(len(comps), 1)
         for c, ((name, sel, _), col) in enumerate(zip(comps, colours)):
@@ -116,9 +108,6 @@ def plot_section(ds: xr.Dataset, entries: list[str], label: str, directory: Path
 def _save(fig, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
     return path
 
 

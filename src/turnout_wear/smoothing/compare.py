@@ -326,17 +326,14 @@ def _write(path: Path, rows: list[dict]) -> None:
 
 
 def _plot(path: Path, res: SmoothingComparison, curves) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from turnout_wear.plotting import subplots
 
     c = max(curves, key=lambda c: float(np.max(c.depth)))
     u = np.asarray(c.depth, float)
     nz = np.flatnonzero(u > 0)
     pad = max(int(round(3 * res.window / c.dx)), 10)
     lo, hi = max(nz[0] - pad, 0), min(nz[-1] + pad + 1, u.size)
-    fig, (ax, cx, bx) = plt.subplots(3, 1, figsize=(8, 10), height_ratios=[1.3, 0.8, 1])
+    fig, (ax, cx, bx) = subplots(3, 1, figsize=(8, 10), height_ratios=[1.3, 0.8, 1])
     s = c.s[lo:hi] / MM
     ax.plot(s, u[lo:hi] / MM * 1e6, color="0.6", lw=2.5, label="raw")
     cx.axhline(0.0, color="0.6", lw=1)
@@ -363,4 +360,3 @@ def _plot(path: Path, res: SmoothingComparison, curves) -> None:
     bx.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)

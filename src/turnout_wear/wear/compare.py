@@ -607,16 +607,13 @@ def _write_strips(path: Path, t: Table2) -> None:
 
 
 def _plot(path: Path, t: Table2) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from turnout_wear.plotting import figure
 
     patch = t.solution.patch
     x = patch.x / MM
     y = np.broadcast_to(patch.y[:, None], x.shape) / MM
     vmax = max(r.max_depth for r in t.results) / MM * 1e6  # nm
-    fig = plt.figure(figsize=(10, 9))
+    fig = figure(figsize=(10, 9))
     gs = fig.add_gridspec(3, 2, height_ratios=[1, 1, 0.9])
     for k, r in enumerate(t.results):
         ax = fig.add_subplot(gs[k // 2, k % 2])
@@ -638,4 +635,3 @@ def _plot(path: Path, t: Table2) -> None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)

@@ -1,1 +1,0 @@
-"""reference stage of turnout-wear."""
