@@ -25,6 +25,12 @@ import numpy as np
 
 from turnout_wear.errors import ScenarioError
 
+#: Literature of the synthesised spectra (``summary.json`` lists it for runs that use them).
+REFERENCES = (
+    "Zhai W. (2020) Vehicle-Track Coupled Dynamics: Theory and Applications. Springer, Sec. 3.2 "
+    "(German high-speed track irregularity spectra, low and high interference).",
+)
+
 SPECTRA = {
     "german_low": {"Av": 4.032e-7, "Aa": 2.119e-7, "Wc": 0.8246, "Wr": 0.0206},
     "german_high": {"Av": 1.080e-6, "Aa": 6.125e-7, "Wc": 0.8246, "Wr": 0.0206},

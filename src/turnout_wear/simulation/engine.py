@@ -786,7 +786,23 @@ def build_run(scenario: Scenario) -> RunSetup:
             notes.append("no track irregularity: every passage is the same deterministic trajectory")
         else:
             notes.append(f"track irregularity read from {irr} (the same in every passage)")
-    return RunSetup(engine, sections, primary, reported, model_names, models.references(), notes)
+    return RunSetup(engine, sections, primary, reported, model_names, run_references(scenario, models), notes)
+
+
+def run_references(scenario: Scenario, models: Models) -> dict:
+    """Literature of every model of the run, by family: contact, wear and smoothing models, and for
+    multibody passages the creep law of the dynamics and the irregularity spectrum."""
+    from turnout_wear.contact.tangential import TANGENTIAL_MODELS
+    from turnout_wear.dynamics.irregularity import REFERENCES as IRREGULARITY_REFERENCES
+    from turnout_wear.dynamics.irregularity import SPECTRA
+
+    refs = models.references()
+    if scenario["dynamics.model"] == "multibody":
+        law = scenario["dynamics.creep_law"]
+        refs["dynamics_creep_law"] = list(getattr(TANGENTIAL_MODELS.get(law), "references", ()))
+        if scenario["dynamics.irregularity"] in SPECTRA:
+            refs["irregularity"] = list(IRREGULARITY_REFERENCES)
+    return refs
 
 
 def warm_up() -> None:

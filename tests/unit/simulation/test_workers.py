@@ -86,3 +86,4 @@ def test_engine_call_is_bit_identical_with_two_workers():
             worn += int(np.any(a > 0))
     assert worn > 3
     assert serial.info == parallel.info
+
