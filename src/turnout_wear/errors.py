@@ -22,15 +22,21 @@ class ProfileFormatError(TurnoutWearError, ValueError):
         The file, if any.
     line : int or None
         1-based line number in the file, if the fault is on one line.
+    point : int or None
+        0-based index of the profile point at fault (in the points as given), if one is.
     """
 
-    def __init__(self, message: str, path: str | None = None, line: int | None = None):
+    def __init__(self, message: str, path: str | None = None, line: int | None = None,
+                 point: int | None = None):
         self.message = message
         self.path = None if path is None else str(path)
         self.line = line
+        self.point = point
         super().__init__(self._format())
 
     def _format(self) -> str:
+        if self.path is None and self.line is None:
+            return self.message  # a Profile built from arrays: no file to name
         where = self.path or "<text>"
         if self.line is not None:
             where = f"{where}:{self.line}"
@@ -111,3 +117,35 @@ class CheckpointError(TurnoutWearError, RuntimeError):
 
 class RunLockedError(TurnoutWearError, RuntimeError):
     """Another process is writing the run directory."""
+
+
+class RunOutputError(TurnoutWearError, OSError):
+    """The run directory cannot be written: read-only, full, no permission, quota exceeded.
+
+    Attributes
+    ----------
+    path : str
+        The file or directory that could not be written.
+    reason : str
+        What the system said (``"No space left on device"``), with its errno.
+    errno : int or None
+        The errno of the underlying :class:`OSError` (28: disk full, 30: read-only file system).
+    """
+
+    def __init__(self, path, reason: str, errno: int | None = None, hint: str = ""):
+        self.path = str(path)
+        self.reason = reason
+        self.hint = hint
+        text = f"{self.path}: cannot write the run directory: {reason}"
+        if hint:
+            text = f"{text}; {hint}"
+        self._text = text
+        super().__init__(text)
+        self.errno = errno
+        self.filename = self.path
+
+    def __str__(self) -> str:  # OSError's own str() would show only the errno and the file name
+        return self._text
+
+    def __reduce__(self):
+        return (type(self), (self.path, self.reason, self.errno, self.hint))

@@ -23,8 +23,11 @@ class _Group(click.Group):
         except TurnoutWearError as exc:
             click.echo(f"error: {exc}", err=True)
             ctx.exit(2)
-        except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-            click.echo(f"error: {exc}", err=True)
+        except OSError as exc:
+            # not found, permission, read-only file system, disk full: one line naming the file
+            where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+            what = f"{exc.strerror} (errno {exc.errno})" if exc.strerror else str(exc)
+            click.echo(f"error: {where}{what}", err=True)
             ctx.exit(2)
 
 

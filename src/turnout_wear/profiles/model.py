@@ -14,7 +14,7 @@ from typing import Any
 import numba as nb
 import numpy as np
 
-from turnout_wear.errors import UnitError
+from turnout_wear.errors import ProfileFormatError, UnitError
 
 #: Accepted profile kinds.
 KINDS = ("wheel", "rail")
@@ -23,6 +23,8 @@ MIN_EXTENT = 0.005
 MAX_EXTENT = 0.5
 #: Minimum number of points.
 MIN_POINTS = 4
+#: Smallest lateral width (m) of a profile: below it the points stand on one vertical line (0 mm wide).
+MIN_WIDTH = 1e-6
 #: Turning angle between consecutive segments above which a vertex is a true kink (rad).
 DEFAULT_KINK_ANGLE = math.radians(15.0)
 #: Standard deviation of measurement noise assumed by the smoothing spline (m).
@@ -30,9 +32,15 @@ SPLINE_SIGMA = 1e-6
 
 
 @nb.njit(cache=True)
-def _first_self_intersection(y, z):  # pragma: no cover - compiled
+def _first_self_intersection(y, z, touch=False):  # pragma: no cover - compiled
     """Index pair (i, j), i < j, of the first two non-adjacent segments that cross (smallest i, then
     smallest j), or (-1, -1).
+
+    With ``touch`` (the check of a new :class:`Profile`) touching counts too: a vertex lying on another
+    segment (a figure-eight whose crossing is a vertex of the polyline), two vertices at the same place,
+    and collinear segments that overlap (the same path traced twice). Without it (the default, which
+    :func:`turnout_wear.simulation.state.untangle` needs to cut a loop at a proper crossing) only a
+    proper crossing counts.
 
     Segments ``i`` and ``j`` join points ``i, i+1`` and ``j, j+1``. Sweep over the segments sorted by
     their smallest ``y``: a segment is tested only against those whose ``y`` range overlaps its own, so
@@ -70,6 +78,10 @@ def _first_self_intersection(y, z):  # pragma: no cover - compiled
             d4 = (ay1 - ay0) * (bz1 - az0) - (az1 - az0) * (by1 - ay0)
             if d1 * d2 < 0.0 and d3 * d4 < 0.0:
                 best_i, best_j = p, q
+            elif touch and d1 * d2 <= 0.0 and d3 * d4 <= 0.0:
+                # an end point on the other segment's line; for collinear segments (all four zero) the y
+                # and z ranges, which overlap here, make it an overlap
+                best_i, best_j = p, q
     return best_i, best_j
 
 
@@ -104,18 +116,26 @@ def _envelope(y, z, yq, upper):  # pragma: no cover - compiled
 
 
 def _as_points(values: Any, name: str) -> np.ndarray:
-    arr = np.asarray(values, dtype=float)
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise ProfileFormatError(f"{name} must be an array of numbers ({exc})") from None
     if arr.ndim != 1:
-        raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+        raise ProfileFormatError(f"{name} must be one-dimensional, got shape {arr.shape}")
     return arr
 
 
 def _drop_duplicate_points(y: np.ndarray, z: np.ndarray, tol: float = 1e-12):
-    """Remove consecutive points closer than ``tol`` (m), which carry no geometry and break splines."""
+    """Remove consecutive points closer than ``tol`` (m), which carry no geometry and break splines.
+
+    Returns ``(y, z, index)``: ``index[k]`` is the position of kept point ``k`` in the given arrays (so a
+    message can name the point the caller gave).
+    """
     keep = np.ones(y.size, dtype=bool)
-    d = np.hypot(np.diff(y), np.diff(z))
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = np.hypot(np.diff(y), np.diff(z))
     keep[1:] = d > tol
-    return y[keep], z[keep]
+    return y[keep], z[keep], np.flatnonzero(keep)
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,9 +158,12 @@ class Profile:
 
     Raises
     ------
-    ValueError
-        Non-finite values, too few points, mismatched lengths, unknown kind, back-tracking or a
-        self-intersecting polyline.
+    ProfileFormatError
+        (a ``ValueError``) Non-numeric or non-finite values, too few points, mismatched lengths, unknown
+        kind, no lateral width (all points on one vertical line), back-tracking (a spike, or the profile
+        traced out and back) or a polyline that crosses or touches itself (a loop, a figure-eight, the
+        same path traced twice). Its ``point`` attribute is the index, in the given arrays, of the point
+        at fault (None if none is).
     UnitError
         An overall size outside 5-500 mm; the message suggests the likely unit.
     """
@@ -156,24 +179,29 @@ class Profile:
         y = _as_points(self.y, "y")
         z = _as_points(self.z, "z")
         if y.shape != z.shape:
-            raise ValueError(f"y and z differ in length ({y.size} vs {z.size})")
-        if self.kind not in KINDS:
-            raise ValueError(f"kind must be one of {KINDS}, got {self.kind!r}")
+            raise ProfileFormatError(f"y and z differ in length ({y.size} vs {z.size})")
+        if not isinstance(self.kind, str) or self.kind not in KINDS:
+            raise ProfileFormatError(f"kind must be one of {KINDS}, got {self.kind!r}")
         if not (np.all(np.isfinite(y)) and np.all(np.isfinite(z))):
             bad = int(np.flatnonzero(~(np.isfinite(y) & np.isfinite(z)))[0])
-            raise ValueError(f"profile {self.name!r}: non-finite coordinate at point {bad}")
-        y, z = _drop_duplicate_points(y, z)
+            raise _point_error(f"profile {self.name!r}: non-finite coordinate at point {bad}", bad)
+        y, z, index = _drop_duplicate_points(y, z)
         if y.size < MIN_POINTS:
-            raise ValueError(f"profile {self.name!r}: {y.size} distinct points, need at least {MIN_POINTS}")
-        extent = max(float(np.ptp(y)), float(np.ptp(z)))
+            raise ProfileFormatError(f"profile {self.name!r}: {y.size} distinct points, need at least {MIN_POINTS}")
+        with np.errstate(over="ignore", invalid="ignore"):
+            extent = max(float(np.ptp(y)), float(np.ptp(z)))
         _check_extent(extent, self.name)
-        _check_no_backtracking(y, z, self.name)
-        i, j = _first_self_intersection(y, z)
+        if float(np.ptp(y)) < MIN_WIDTH:
+            raise ProfileFormatError(
+                f"profile {self.name!r} is {float(np.ptp(y)) * 1e3:g} mm wide: all its points lie on one vertical "
+                f"line (y = {y[0] * 1e3:.3f} mm), which is not a wheel or rail surface")
+        _check_no_backtracking(y, z, self.name, index)
+        i, j = _first_self_intersection(y, z, True)
         if i >= 0:
-            raise ValueError(
-                f"profile {self.name!r} intersects itself: segment {i} (y = {y[i] * 1e3:.3f} mm) "
-                f"crosses segment {j} (y = {y[j] * 1e3:.3f} mm)"
-            )
+            raise _point_error(
+                f"profile {self.name!r} intersects itself: segment {int(index[i])} (y = {y[i] * 1e3:.3f} mm) "
+                f"crosses or touches segment {int(index[j])} (y = {y[j] * 1e3:.3f} mm): a loop, a figure-eight "
+                "or the same path traced twice", int(index[j]))
         y.flags.writeable = False
         z.flags.writeable = False
         object.__setattr__(self, "y", y)
@@ -377,17 +405,38 @@ def _check_extent(extent: float, name: str) -> None:
     )
 
 
-def _check_no_backtracking(y: np.ndarray, z: np.ndarray, name: str) -> None:
-    """Reject spikes: a segment that doubles back on the previous one (turning by more than 170 deg)."""
+def _point_error(message: str, point: int | None) -> ProfileFormatError:
+    """A :class:`ProfileFormatError` that records the index of the point at fault (``.point``)."""
+    return ProfileFormatError(message, point=point)
+
+
+def _check_no_backtracking(y: np.ndarray, z: np.ndarray, name: str, index: np.ndarray | None = None) -> None:
+    """Reject spikes: a segment that doubles back on the previous one (turning by more than 170 deg).
+
+    A profile whose points run out and back over the same path (traced twice) turns by 180 deg where
+    it turns back, so it is refused here, and the message says so when the next points retrace the
+    previous ones.
+    """
     dy, dz = np.diff(y), np.diff(z)
-    seg = np.hypot(dy, dz)
-    cosang = (dy[:-1] * dy[1:] + dz[:-1] * dz[1:]) / (seg[:-1] * seg[1:])
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        seg = np.hypot(dy, dz)
+        cosang = (dy[:-1] * dy[1:] + dz[:-1] * dz[1:]) / (seg[:-1] * seg[1:])
     bad = np.flatnonzero(cosang < math.cos(math.radians(170.0)))
     if bad.size:
         k = int(bad[0]) + 1
-        raise ValueError(
-            f"profile {name!r} back-tracks at point {k} (y = {y[k] * 1e3:.3f} mm, z = {z[k] * 1e3:.3f} mm)"
-        )
+        k_given = int(index[k]) if index is not None else k
+        # retrace: the point after the turn lies (nearly) on the segment before it
+        retrace = ""
+        if k + 1 < y.size:
+            ay, az, by, bz = y[k - 1], z[k - 1], y[k], z[k]
+            py, pz = y[k + 1], z[k + 1]
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                cross = abs((by - ay) * (pz - az) - (bz - az) * (py - ay)) / max(seg[k - 1], 1e-300)
+            if cross < 1e-3 * max(seg[k - 1], seg[k]):
+                retrace = ": the points turn round and go back over the same path (the profile traced twice?)"
+        raise _point_error(
+            f"profile {name!r} back-tracks at point {k_given} (y = {y[k] * 1e3:.3f} mm, z = {z[k] * 1e3:.3f} mm)"
+            f"{retrace or ': a spike'}", k_given)
 
 
 def _piecewise_spline_derivatives(s, y, z, kinks, sigma=SPLINE_SIGMA):

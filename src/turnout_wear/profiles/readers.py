@@ -46,6 +46,9 @@ TEXT_EXT = {".txt", ".csv", ".dat", ".prf", ".tsv"}
 UNITS = {"mm": 1.0, "m": 1000.0, "um": 1e-3}
 #: Largest file accepted (bytes): profiles are small, a huge file is not one.
 MAX_FILE_BYTES = 50_000_000
+#: Smallest lateral width of a profile read from a file (mm): the narrowest real profile pieces
+#: (EN 15302 Annex E benchmark strips) are 6.5 mm wide; a file narrower than this is not a surface.
+MIN_WIDTH_MM = 2.0
 
 _NUM = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?$|^[+-]?(nan|inf|infinity)$", re.I)
 
@@ -93,7 +96,8 @@ def _to_float(tok: str, path, line: int) -> float:
 
 def _check_unit_scale(y_mm: np.ndarray, z_mm: np.ndarray, path, unit_given: bool) -> None:
     """Raise :class:`UnitError` when millimetre data are implausibly small or large."""
-    extent_m = max(float(np.ptp(y_mm)), float(np.ptp(z_mm))) * 1e-3
+    with np.errstate(over="ignore", invalid="ignore"):  # 1e300-sized values: an infinite extent, refused
+        extent_m = max(float(np.ptp(y_mm)), float(np.ptp(z_mm))) * 1e-3
     if MIN_EXTENT <= extent_m <= MAX_EXTENT:
         return
     if MIN_EXTENT <= extent_m * 1e3 <= MAX_EXTENT:
@@ -111,10 +115,11 @@ def _unit_factor(unit: str | None, y, z, path) -> float:
     if unit is None:
         return 1.0
     if unit == "auto":
-        extent = max(float(np.ptp(y)), float(np.ptp(z))) if len(y) else 0.0
+        with np.errstate(over="ignore", invalid="ignore"):
+            extent = max(float(np.ptp(y)), float(np.ptp(z))) if len(y) else 0.0
         return 1000.0 if 0 < extent < 1.0 else 1.0
     if unit not in UNITS:
-        raise ValueError(f"unit must be one of {sorted(UNITS)} or 'auto', got {unit!r}")
+        raise ProfileFormatError(f"unit must be one of {sorted(UNITS)} or 'auto', got {unit!r}", path)
     return UNITS[unit]
 
 
@@ -153,18 +158,31 @@ def _finish(
     frame: str,
     unit_given: bool = False,
     mirror_y: bool | None = None,
+    lines: list[int] | None = None,
 ) -> Profile:
     """Convert file data (mm) to a :class:`Profile` in the conventions frame.
 
     ``frame``: ``"z_down"`` (SIMPACK/CONTACT: flip z), ``"z_up"`` (ours, as is) or ``"auto"``
     (detect the vertical direction, and mirror a wheel whose flange is at ``y > 0``).
     ``mirror_y``: True / False forces / forbids ``y -> -y`` (None: automatic for wheels in ``"auto"``).
+    ``lines``: the file line of every point (so an error at a point names its line), if known.
+
+    Besides the :class:`Profile` checks, the shape must fit the kind (:func:`check_kind_geometry`): a
+    rail's running surface faces up and has no wheel flange, a wheel is no rail crown.
     """
     y = np.asarray(y_mm, float)
     z = np.asarray(z_mm, float)
     if y.size < 4:
         raise ProfileFormatError(f"{y.size} points, a profile needs at least 4", path)
+    if lines is not None and len(lines) != y.size:
+        lines = None
     _check_unit_scale(y, z, path, unit_given)
+    width = float(np.ptp(y))
+    if width < MIN_WIDTH_MM:
+        raise ProfileFormatError(f"the profile is {width:g} mm wide (its points span {width:g} mm laterally, "
+                                 f"{float(np.ptp(z)):g} mm vertically); a wheel or rail surface is at least "
+                                 f"{MIN_WIDTH_MM:g} mm wide (y and z columns swapped or one repeated?)", path)
+    order = np.arange(y.size)
     steps = []
     if frame == "z_down":
         z = -z
@@ -182,15 +200,113 @@ def _finish(
             y = -y
             steps.append("y mirrored (flange was at +y)")
     if y[0] > y[-1]:
-        y, z = y[::-1], z[::-1]
+        y, z, order = y[::-1], z[::-1], order[::-1]
         steps.append("order reversed")
     meta = dict(meta, orientation=steps)
+
+    def line_of(k):
+        return None if (k is None or lines is None) else lines[int(order[k])]
+
     try:
-        return Profile(y * 1e-3, z * 1e-3, kind, name=name, source=source, meta=meta)
+        prof = Profile(y * 1e-3, z * 1e-3, kind, name=name, source=source, meta=meta)
     except UnitError as exc:
         raise UnitError(exc.message, path, exc.suggestion) from None
+    except ProfileFormatError as exc:
+        raise ProfileFormatError(f"not a valid profile: {exc.message}", path, line_of(exc.point),
+                                 None if exc.point is None else int(order[exc.point])) from None
     except ValueError as exc:
         raise ProfileFormatError(f"not a valid profile: {exc}", path) from None
+    fault = check_kind_geometry(y, z, kind, detected=frame == "auto")
+    if fault is not None:
+        message, k = fault
+        raise ProfileFormatError(message, path, line_of(k), int(order[k]))
+    return prof
+
+
+#: Shape tests of :func:`check_kind_geometry` (mm): arc length over which an end's rise is measured, the
+#: rise that makes an end steep, the depth of a valley / height of a crown that counts, the flange height
+#: and the tread length that make a flange.
+_END_ARC_MM = 3.0
+_STEEP_END_MM = 1.0
+_RELIEF_MM = 5.0
+_FLANGE_MM = 12.0
+_TREAD_MM = 60.0
+
+
+def _tread_mm(y: np.ndarray, z: np.ndarray, below_top: bool) -> float:
+    """Lateral length (mm) of the shallow surface (slope under 1:4) lying 12 to 50 mm below the highest
+    point (``below_top``) or above the lowest point: the tread beside a wheel's flange."""
+    ref = float(z.max()) if below_top else float(z.min())
+    depth = (ref - z) if below_top else (z - ref)
+    dy, dz = np.diff(y), np.diff(z)
+    mid = 0.5 * (depth[1:] + depth[:-1])
+    sel = (np.abs(dz) < 0.25 * np.abs(dy)) & (mid >= _FLANGE_MM) & (mid <= 50.0)
+    return float(np.abs(dy[sel]).sum())
+
+
+def check_kind_geometry(y_mm, z_mm, kind: str, detected: bool = False) -> tuple[str, int] | None:
+    """Whether a profile (mm, conventions frame: ``z`` up, points from the gauge side) has the shape of
+    its kind; ``(message, point index)`` of the fault, or None.
+
+    Only a clear contradiction is a fault, so that flat, circular, grooved, worn and partial profiles
+    (the CONTACT test bank) pass:
+
+    * a rail whose running surface faces down (turned upside down, e.g. a ``.prr`` rotated by pi, or a
+      wheel given as a rail): its lowest point lies inside, at least 5 mm below both ends, its highest
+      point at an end, and an end rises steeply (over 1 mm in its last 3 mm), as a rail head's sides do
+      when turned over (a grooved rail's ends are flat);
+    * a rail with a wheel flange: its highest point in the outer 30 % of the width, at least 12 mm above
+      both ends, beside at least 60 mm of shallow tread 12 to 50 mm lower (a wheel whose vertical
+      direction was detected, which turns the flange up);
+    * a wheel shaped as a rail crown (a rail given as a wheel, or a wheel turned upside down): its
+      highest point inside, at least 5 mm above both ends, its lowest point at an end and an end falling
+      steeply;
+    * a wheel whose vertical direction was detected (``detected``: a text or MiniProf file read without
+      ``z_up``) that came out as a valley at least 5 mm deep with no tread beside its lowest point: a rail
+      head the wrong way up (a wheel's flange has a tread beside it; valley-shaped test wheels such as
+      CONTACT's ``circ_r50.prw`` are SIMPACK files, whose vertical direction is given).
+    """
+    y = np.asarray(y_mm, float)
+    z = np.asarray(z_mm, float)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))])
+    length = float(s[-1])
+    if not length > 0:
+        return None
+    d = min(_END_ARC_MM, 0.1 * length)
+    rise0 = float(z[0] - np.interp(d, s, z))  # > 0: the profile rises toward its first end
+    rise1 = float(z[-1] - np.interp(length - d, s, z))
+    i_max, i_min = int(np.argmax(z)), int(np.argmin(z))
+
+    def inside(i):
+        return 0.1 < s[i] / length < 0.9
+
+    ends_low, ends_high = min(z[0], z[-1]), max(z[0], z[-1])
+    width = float(np.ptp(y))
+    if kind == "rail":
+        if (inside(i_min) and ends_low - z[i_min] >= _RELIEF_MM and not inside(i_max)
+                and max(rise0, rise1) > _STEEP_END_MM):
+            return (f"the rail's running surface faces down: its lowest point (point {i_min}, y = {y[i_min]:.2f} mm) "
+                    f"lies inside, {ends_low - z[i_min]:.1f} mm below both ends, which rise like the sides of a "
+                    "rail head turned over (a rail head is convex upward with its top at the highest points); "
+                    "the profile is upside down (rotated by pi?) or a wheel profile", i_min)
+        pos = (y[i_max] - y.min()) / width if width > 0 else 0.5
+        if ((pos < 0.3 or pos > 0.7) and z[i_max] - ends_high >= _FLANGE_MM
+                and _tread_mm(y, z, below_top=True) >= _TREAD_MM):
+            return (f"a wheel profile, not a rail: its highest point (point {i_max}, y = {y[i_max]:.2f} mm) is a "
+                    f"flange {z[i_max] - ends_high:.1f} mm above both ends near one side, beside "
+                    f"{_tread_mm(y, z, True):.0f} mm of tread lower down (a rail head's top is its crown)", i_max)
+        return None
+    if (inside(i_max) and z[i_max] - ends_high >= _RELIEF_MM and not inside(i_min)
+            and min(rise0, rise1) < -_STEEP_END_MM):
+        return (f"a rail crown, not a wheel: its highest point (point {i_max}, y = {y[i_max]:.2f} mm) lies inside, "
+                f"{z[i_max] - ends_high:.1f} mm above both ends, which fall like a rail head's sides, and it has "
+                "no flange below its tread; a rail profile, or a wheel turned upside down", i_max)
+    if (detected and inside(i_min) and ends_low - z[i_min] >= _RELIEF_MM
+            and _tread_mm(y, z, below_top=False) < 20.0):
+        return (f"a rail head, not a wheel: its extreme point (point {i_min}, y = {y[i_min]:.2f} mm) lies inside, "
+                f"{ends_low - z[i_min]:.1f} mm from both ends, with no tread beside it as a wheel's flange has; a "
+                "rail profile (if it is a wheel, give the file's vertical direction: z_up)", i_min)
+    return None
 
 
 def _frame(z_up: bool | None) -> str:
@@ -200,7 +316,7 @@ def _frame(z_up: bool | None) -> str:
 def _kind_from(kind: str | None, ext: str, table: dict, path) -> str:
     if kind is not None:
         if kind not in ("wheel", "rail"):
-            raise ValueError(f"kind must be 'wheel' or 'rail', got {kind!r}")
+            raise ProfileFormatError(f"kind must be 'wheel' or 'rail', got {kind!r}", path)
         return kind
     if ext in table:
         return table[ext]
@@ -245,6 +361,7 @@ def parse_text(
     """
     head: dict[str, str] = {}
     rows: list[tuple[float, float]] = []
+    row_lines: list[int] = []
     swap = False
     header_seen = False
     for lineno, raw in enumerate(text.splitlines(), start=1):
@@ -268,6 +385,7 @@ def parse_text(
             raise ProfileFormatError(f"expected two numbers (y z), got {s[:40]!r}", path, lineno)
         a, b = _to_float(toks[0], path, lineno), _to_float(toks[1], path, lineno)
         rows.append((b, a) if swap else (a, b))
+        row_lines.append(lineno)
     if not rows:
         raise ProfileFormatError("no data lines", path)
     kind = kind or head.get("kind")
@@ -278,6 +396,9 @@ def parse_text(
     unit = unit or head.get("unit")
     data = np.array(rows)
     fac = _unit_factor(unit, data[:, 0], data[:, 1], path)
+    with np.errstate(over="ignore"):  # absurd values overflow to inf, which the size check refuses
+        data = data * fac
+    fac = 1.0
     ours = head.get("frame", "").lower() == "turnout-wear"
     meta: dict[str, Any] = {}
     if "meta" in head:
@@ -298,6 +419,7 @@ def parse_text(
         frame="z_up" if ours else _frame(z_up),
         unit_given=unit is not None,
         mirror_y=mirror_y,
+        lines=row_lines,
     )
 
 
@@ -389,6 +511,9 @@ def parse_simpack(
             kind = _kind_from(None, Path(str(path)).suffix.lower() if path else "", SIMPACK_EXT, path)
     p = np.array(pts)
     p = _simpack_modify(p, spline, path)
+    lines = None
+    if len(p) == len(point_lines):  # no point dropped by point.dist.min or bound.y: rows keep their lines
+        lines = point_lines[::-1] if spline.get("inversion", 0) == 1 else point_lines
     meta = {"format": "simpack", "simpack": {"header": header, "spline": spline}}
     if spline.get("comment"):
         meta["comment"] = spline["comment"]
@@ -404,6 +529,7 @@ def parse_simpack(
         frame="z_down",
         unit_given=True,
         mirror_y=bool(mirror_y),
+        lines=lines,
     )
 
 
@@ -439,7 +565,8 @@ def _simpack_modify(p: np.ndarray, o: dict, path) -> np.ndarray:
     f = o.get("units.len.f", 1000.0)
     if not f > 0:
         raise ProfileFormatError(f"units.len.f must be positive, got {f}", path)
-    return 1000.0 * p / f
+    with np.errstate(over="ignore"):  # absurd values overflow to inf, which the size check refuses
+        return 1000.0 * p / f
 
 
 # ======================================================================================== MiniProf
@@ -473,6 +600,7 @@ def parse_miniprof(
         raise ProfileFormatError("multi-profile MiniProf files (.mpt) are not supported", path, 1)
     head: dict[str, str] = {}
     rows: list[list[float]] = []
+    row_lines: list[int] = []
     in_data = not old
     ncol = None
     trailing = 0
@@ -506,6 +634,7 @@ def parse_miniprof(
         elif len(vals) != ncol:
             raise ProfileFormatError(f"{len(vals)} columns where {ncol} were found before", path, lineno)
         rows.append(vals)
+        row_lines.append(lineno)
     if not rows:
         raise ProfileFormatError("no data lines", path)
     if "xypoints" in head:
@@ -529,6 +658,9 @@ def parse_miniprof(
     ext = Path(str(path)).suffix.lower() if path else ""
     kind = _kind_from(kind, ext, MINIPROF_EXT, path)
     fac = _unit_factor(unit, data[:, ix], data[:, iy], path)
+    with np.errstate(over="ignore"):  # absurd values overflow to inf, which the size check refuses
+        data = data * fac
+    fac = 1.0
     stem = Path(str(path)).stem if path else ""
     keep = {k: v for k, v in head.items() if k in ("columndef", "date", "mpdn", "programname", "xypoints")}
     if "xypoints" in head and int(float(head["xypoints"])) != len(rows):
@@ -544,6 +676,7 @@ def parse_miniprof(
         frame=_frame(z_up),
         unit_given=unit is not None,
         mirror_y=mirror_y,
+        lines=row_lines,
     )
 
 

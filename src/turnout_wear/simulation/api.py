@@ -15,7 +15,13 @@ from collections.abc import Callable
 from pathlib import Path
 
 from turnout_wear import __version__
-from turnout_wear.errors import RunExistsError, RunLockedError, ScenarioError
+from turnout_wear.errors import (
+    RunExistsError,
+    RunLockedError,
+    RunOutputError,
+    ScenarioError,
+    TurnoutWearError,
+)
 from turnout_wear.simulation.loop import has_checkpoint, run_loop
 from turnout_wear.simulation.results import to_dataset, write_netcdf, write_sections_csv, write_summary
 from turnout_wear.simulation.scenario import Scenario, load_scenario, write_scenario
@@ -110,15 +116,86 @@ def run_scenario(
     n_workers = check_workers(workers)
     out = Path(out_dir)
     _check_dir(out, force, resume)
-    lock = _lock_dir(out)
     try:
-        return _run_locked(scenario, out, force, resume, progress, engine_factory, n_workers)
+        lock = _lock_dir(out)
+    except OSError as exc:
+        if isinstance(exc, TurnoutWearError):
+            raise
+        raise output_error(out, exc) from None
+    try:
+        try:
+            _prepare_dir(out, force, resume)
+        except OSError as exc:
+            if isinstance(exc, TurnoutWearError):
+                raise
+            raise output_error(out, exc) from None
+        try:
+            return _run_locked(scenario, out, resume, progress, engine_factory, n_workers)
+        except Exception as exc:
+            # an OSError (read-only directory, disk full) becomes a typed error naming the file; whatever
+            # the failure, no half-written file stays behind and run.json does not go on saying "running"
+            err = exc
+            if isinstance(exc, OSError) and not isinstance(exc, TurnoutWearError):
+                err = output_error(out, exc)
+            _record_failure(out, err)
+            if err is exc:
+                raise
+            raise err from None
     finally:
         lock.close()
 
 
-def _run_locked(scenario, out: Path, force: bool, resume: bool, progress, engine_factory, workers: int = 1) -> dict:
-    _prepare_dir(out, force, resume)
+#: Temporary files a run writes before renaming them into place (results, checkpoint files).
+_TMP_PATTERNS = ("*.tmp.nc", "*.tmp", CHECKPOINT + "/*.tmp")
+
+
+def output_error(out: Path, exc: OSError) -> RunOutputError:
+    """The typed error of an :class:`OSError` met writing run directory ``out``: names the file (or the
+    directory), the system's reason and its errno, and what to do."""
+    import errno as _errno
+
+    path = exc.filename if getattr(exc, "filename", None) else out
+    code = exc.errno
+    text = exc.strerror or str(exc) or type(exc).__name__
+    reason = f"{text} (errno {code})" if code is not None else text
+    if code == _errno.ENOSPC or code == getattr(_errno, "EDQUOT", -1):
+        try:
+            resumable = has_checkpoint(out / CHECKPOINT)
+        except OSError:
+            resumable = False
+        again = f"continue the run with --resume {out}" if resumable else "run again"
+        hint = f"free space (or raise the quota) and {again}, or use another --out"
+    elif code in (_errno.EROFS, _errno.EACCES, _errno.EPERM):
+        hint = "choose a writable --out directory"
+    else:
+        hint = "check the --out directory"
+    return RunOutputError(path, reason, code, hint)
+
+
+def _record_failure(out: Path, err: BaseException) -> None:
+    """Best effort after a failed run: remove temporary files and, if the run had started (run.json
+    exists), mark it failed with the reason. Never raises: the directory may be unwritable."""
+    for pattern in _TMP_PATTERNS:
+        try:
+            for p in out.glob(pattern):
+                p.unlink(missing_ok=True)
+        except OSError:
+            pass
+    status = out / "run.json"
+    try:
+        if status.exists():
+            status.write_text(json.dumps({"status": "failed", "version": __version__,
+                                          "error": type(err).__name__, "reason": str(err)}))
+    except OSError:
+        # a full or read-only disk may refuse even this; then take "running" away at least
+        try:
+            status.unlink(missing_ok=True)
+        except OSError:
+            pass
+
+
+def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, workers: int = 1) -> dict:
+    """The run itself, with the lock held and the directory prepared (:func:`_prepare_dir`)."""
     if resume:
         scenario = load_scenario(out / "scenario.toml")
     elif scenario is None:

@@ -166,8 +166,17 @@ def write_netcdf(ds: xr.Dataset, path: Path) -> None:
     tmp = Path(path).with_suffix(".tmp.nc")
     enc = {k: {"compression": "gzip", "compression_opts": 4, "shuffle": True}
            for k, v in ds.data_vars.items() if v.dtype.kind == "f" and v.ndim >= 1}
-    ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
-    tmp.replace(path)
+    try:
+        ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
+        tmp.replace(path)
+    except BaseException:
+        # a disk that fills up (or a directory made read-only) mid-write must not leave a half-written
+        # file behind that looks like results
+        try:
+            tmp.unlink(missing_ok=True)
+        except OSError:
+            pass
+        raise
 
 
 def section_entries(ds: xr.Dataset, name: str) -> list[str]:
@@ -222,24 +231,50 @@ def section_summary(ds: xr.Dataset, name: str) -> dict:
     }
 
 
-def _json_safe(value):
-    """``value`` with every non-finite float replaced by None, so the file is valid JSON (RFC 8259)."""
+def _json_safe(value, where: str = "", replaced: dict | None = None):
+    """``value`` with every non-finite float replaced by None, so the file is valid JSON (RFC 8259).
+
+    ``replaced`` (if given) collects the dotted path of every replaced value -> what it was
+    (``"sections.straight_4821.wear_rate_mm_per_Mt[2]" -> "nan"``).
+    """
     if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
+        return {k: _json_safe(v, f"{where}.{k}" if where else str(k), replaced) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    if isinstance(value, float) and not np.isfinite(value):
+        return [_json_safe(v, f"{where}[{i}]", replaced) for i, v in enumerate(value)]
+    if isinstance(value, float | np.floating) and not np.isfinite(value):
+        if replaced is not None:
+            replaced[where] = repr(float(value))
         return None
+    if isinstance(value, np.floating):
+        return float(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
     return value
 
 
+#: Why a number of ``summary.json`` can be null (JSON has no NaN or infinity).
+NULL_REASON = ("null: the value is not a finite number (NaN or infinite), which JSON cannot hold; it "
+               "arises where a quantity is undefined, e.g. a wear rate over a zero-tonnage interval or a "
+               "depth of a section that has no points")
+
+
 def write_summary(ds: xr.Dataset, path: Path, extra: dict) -> dict:
-    """Write ``summary.json``: per reported section and the run's metadata."""
+    """Write ``summary.json``: per reported section and the run's metadata.
+
+    Every non-finite number is written as null (the file stays valid JSON), and the key ``null_values``
+    lists where that happened and what the value was, with ``null_reason`` saying why.
+    """
     reported = [str(s) for s, r in zip(ds["section"].values, ds["reported"].values, strict=True)
                 if r and "/" not in str(s)]
     summary = {"sections": {lab: section_summary(ds, lab) for lab in reported}}
     summary.update(extra)
-    summary = _json_safe(summary)
+    replaced: dict[str, str] = {}
+    summary = _json_safe(summary, "", replaced)
+    if replaced:
+        summary["null_values"] = replaced
+        summary["null_reason"] = NULL_REASON
     Path(path).write_text(json.dumps(summary, indent=2, allow_nan=False))
     return summary
 

@@ -52,7 +52,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "times the unit's wheelsets, and wear comes from wheelsets, not from mass); 0 scales by mass "
             "instead (train_mass_t / unit mass, 3.54 for 850 t / 240 t)", minimum=0.0, maximum=100.0),
         "update_step_mm": Key(0.05, "profiles are updated when the largest accumulated depth on any section reaches this, mm "
-                              "(1 um to 1 mm)", minimum=0.001, maximum=1.0),
+                              "(1 um to 1 mm; with run.max_updates and the dynamics keys it sets the run's work, "
+                              "which is estimated and bounded when the scenario is read)", minimum=0.001, maximum=1.0),
         "rate_window": Key(4, "update control: the traffic between two profile updates is the update step over "
                            "the largest per-passage wear averaged over this many recent updates (their "
                            "passages); 1 sizes it by the current passages alone, which with varied passages "
@@ -62,7 +63,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
                                exclusive_min=True),
         "snapshot_every_Mt": Key(5.0, "record profiles and wear rates every this many Mt",
                                  minimum=0.0, exclusive_min=True),
-        "max_updates": Key(400, "safety limit on the number of profile updates", kind=int, minimum=1, maximum=10000),
+        "max_updates": Key(400, "safety limit on the number of profile updates (1 to 10000; must allow "
+                           "run.tonnage_Mt / run.max_interval_Mt updates)", kind=int, minimum=1, maximum=10000),
     },
     "turnout": {
         "name": Key("CN18", "built-in turnout name or path to a turnout design TOML", kind=str),
@@ -81,14 +83,15 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "wheel": Key("LMA", "wheel profile of every wheel: a built-in name (LMA, S1002) or a file (MiniProf .whl, "
                      "SIMPACK .prw, CSV in mm; relative to the scenario file)", kind=str),
         "speed_kmh": Key(0.0, "running speed, km/h; 0 means the route's design speed (350 straight, 80 diverging); "
-                         "at most 500", minimum=0.0, maximum=500.0),
+                         "at most 500 (above any service speed); a very low speed makes a multibody passage long, "
+                         "bounded by the run's work estimate", minimum=0.0, maximum=500.0),
         "model": Key("traction", "longitudinal model: traction (traction balances running resistance) or traditional (coasting)",
                      kind=str, choices=("traction", "traditional")),
         "traction_scale": Key(1.0, "traction model only: factor on the running resistance w0 and so on the traction "
                               "force that balances it (0: no traction, as coasting; 4: four times the paper's); a "
                               "study of the wear's response to the traction force", minimum=0.0, maximum=20.0),
-        "axle_load_t": Key(0.0, "axle load, t; 0 keeps the parameter set's value (at most 40 t)", minimum=0.0,
-                           maximum=40.0),
+        "axle_load_t": Key(0.0, "axle load, t; 0 keeps the parameter set's value (at most 40 t, the heaviest "
+                           "heavy-haul axles; more is not a railway vehicle)", minimum=0.0, maximum=40.0),
     },
     "dynamics": {
         "model": Key("multibody", "passage model: multibody (the 4-car vehicle-turnout dynamics after every "
@@ -97,7 +100,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "creep_law": Key("shen_hedrick_elkins", "fast creep law inside the dynamics", kind=str,
                          choices=("shen_hedrick_elkins", "polach", "kalker_linear")),
         "time_step_s": Key(0.0, "integrator step, s; 0 chooses the default (2e-4 s); else 1e-6 to 1e-3 s (RK4's "
-                           "stability limit for the stiffest contact mode lies near 8e-4 s)", minimum=0.0, maximum=1e-3),
+                           "stability limit for the stiffest contact mode lies near 8e-4 s); with the speed, the "
+                           "realisations and the updates it sets the run's dynamics work, at most 2e9 integration "
+                           "steps (estimated when the scenario is read)", minimum=0.0, maximum=1e-3),
         "lateral_spread_mm": Key(2.0, "quasi_static only: standard deviation of the wheelset lateral position, mm "
                                  "(at most 10: the flangeway)", minimum=0.0, maximum=10.0),
         "irregularity": Key(
@@ -125,9 +130,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
                                  "polach: kA, kS)", kind=dict, model_of="contact.tangential"),
         "friction": Key(0.35, "coefficient of friction (the paper's allowable adhesion 0.35)",
                         minimum=0.0, exclusive_min=True, maximum=1.0),
-        "E_GPa": Key(206.0, "Young's modulus of wheel and rail steel, GPa (steel: 100 to 300)", minimum=100.0,
-                     maximum=300.0),
-        "nu": Key(0.3, "Poisson's ratio (steel: 0.2 to 0.35)", minimum=0.2, maximum=0.35),
+        "E_GPa": Key(206.0, "Young's modulus of wheel and rail steel, GPa (steel: 100 to 300; a value outside is "
+                     "not a steel-like solid)", minimum=100.0, maximum=300.0),
+        "nu": Key(0.3, "Poisson's ratio (steel: 0.2 to 0.35; 0.5 would be an incompressible solid, beyond the "
+                  "physical range)", minimum=0.2, maximum=0.35),
     },
     "wear": {
         "model": Key("wear_work", "wear model", kind=str, registry="wear"),
@@ -171,42 +177,62 @@ def _registry(name: str):
     raise KeyError(name)
 
 
+def _short(value: Any) -> str:
+    """``repr(value)``, shortened for a message (a 10^6-digit integer is not echoed)."""
+    try:
+        text = repr(value)
+    except ValueError:  # an integer beyond Python's digit limit for str()
+        return f"an integer of {value.bit_length()} bits"
+    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
+
+
+def _is_file(spec: str) -> bool:
+    """``Path(spec).is_file()`` that answers False for names the system cannot hold (too long, NUL)."""
+    try:
+        return Path(spec).is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def _check_value(section: str, key: str, spec: Key, value: Any, path: str | None) -> Any:
     field = f"{section}.{key}"
     if spec.kind is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ScenarioError(field, f"must be a number, got {value!r}", path)
-        value = float(value)
+            raise ScenarioError(field, f"must be a number, got {_short(value)}", path)
+        try:
+            value = float(value)
+        except OverflowError:
+            raise ScenarioError(field, f"must be finite, got {_short(value)}", path) from None
         if not math.isfinite(value):
-            raise ScenarioError(field, f"must be finite, got {value!r}", path)
+            raise ScenarioError(field, f"must be finite, got {_short(value)}", path)
     elif spec.kind is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ScenarioError(field, f"must be a whole number, got {value!r}", path)
+            raise ScenarioError(field, f"must be a whole number, got {_short(value)}", path)
     elif spec.kind is str:
         if not isinstance(value, str):
-            raise ScenarioError(field, f"must be a string, got {value!r}", path)
+            raise ScenarioError(field, f"must be a string, got {_short(value)}", path)
     elif spec.kind is dict:
         if not isinstance(value, dict):
-            raise ScenarioError(field, f"must be a table of parameters, got {value!r}", path)
+            raise ScenarioError(field, f"must be a table of parameters, got {_short(value)}", path)
         for k, v in value.items():
             if isinstance(v, dict | list) or not isinstance(v, bool | int | float | str):
-                raise ScenarioError(f"{field}.{k}", f"must be a number, string or boolean, got {v!r}", path)
+                raise ScenarioError(f"{field}.{k}", f"must be a number, string or boolean, got {_short(v)}", path)
             if isinstance(v, float) and not math.isfinite(v):
-                raise ScenarioError(f"{field}.{k}", f"must be finite, got {v!r}", path)
+                raise ScenarioError(f"{field}.{k}", f"must be finite, got {_short(v)}", path)
         return dict(value)
     elif spec.kind is list:
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-            raise ScenarioError(field, f"must be a list of strings, got {value!r}", path)
+            raise ScenarioError(field, f"must be a list of strings, got {_short(value)}", path)
     if spec.minimum is not None:
         if value < spec.minimum or (spec.exclusive_min and value == spec.minimum):
             op = ">" if spec.exclusive_min else ">="
-            raise ScenarioError(field, f"must be {op} {spec.minimum}, got {value!r}", path)
+            raise ScenarioError(field, f"must be {op} {spec.minimum}, got {_short(value)} ({spec.help})", path)
     if spec.maximum is not None and value > spec.maximum:
-        raise ScenarioError(field, f"must be <= {spec.maximum}, got {value!r}", path)
+        raise ScenarioError(field, f"must be <= {spec.maximum}, got {_short(value)} ({spec.help})", path)
     if spec.choices is not None and value not in spec.choices:
         close = difflib.get_close_matches(str(value), [str(c) for c in spec.choices], n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise ScenarioError(field, f"{value!r} is not one of {', '.join(spec.choices)}{hint}", path)
+        raise ScenarioError(field, f"{_short(value)} is not one of {', '.join(spec.choices)}{hint}", path)
     if spec.registry is not None:
         reg = _registry(spec.registry)
         if value not in reg:
@@ -264,14 +290,14 @@ def parse_scenario_dict(data: dict, path: str | None = None) -> Scenario:
     values: dict[str, dict[str, Any]] = {}
     for section, table in data.items():
         if section not in SCHEMA:
-            close = difflib.get_close_matches(section, list(SCHEMA), n=1)
+            close = difflib.get_close_matches(str(section), list(SCHEMA), n=1)
             hint = f"; did you mean [{close[0]}]?" if close else ""
             raise ScenarioError(section, f"unknown section{hint} (valid: {', '.join(SCHEMA)})", path)
         if not isinstance(table, dict):
             raise ScenarioError(section, "must be a table ([section])", path)
         for key in table:
             if key not in SCHEMA[section]:
-                close = difflib.get_close_matches(key, list(SCHEMA[section]), n=1)
+                close = difflib.get_close_matches(str(key), list(SCHEMA[section]), n=1)
                 hint = f"; did you mean {section}.{close[0]}?" if close else ""
                 raise ScenarioError(f"{section}.{key}", f"unknown key{hint}", path)
     for section, keys in SCHEMA.items():
@@ -286,6 +312,7 @@ def parse_scenario_dict(data: dict, path: str | None = None) -> Scenario:
     _check_work_bounds(values, path)
     _check_wheel(values, path)
     _check_named_files(values, path)
+    _check_report_sections(values, path)
     return Scenario(values, path)
 
 
@@ -295,20 +322,20 @@ def _check_named_files(values: dict, path: str | None) -> None:
     from turnout_wear.vehicle.params import builtin_vehicle_path
 
     t = values["turnout"]["name"]
-    if t not in BUILTIN_TURNOUTS and not Path(t).is_file():
+    if t not in BUILTIN_TURNOUTS and not _is_file(t):
         hint = difflib.get_close_matches(t, list(BUILTIN_TURNOUTS), n=1)
-        raise ScenarioError("turnout.name", f"{t!r} is neither a built-in turnout ({', '.join(BUILTIN_TURNOUTS)})"
+        raise ScenarioError("turnout.name", f"{_short(t)} is neither a built-in turnout ({', '.join(BUILTIN_TURNOUTS)})"
                             f" nor a design file{'; did you mean ' + repr(hint[0]) + '?' if hint else ''}", path)
     v = values["vehicle"]["parameters"]
     if Path(v).suffix:
-        ok = Path(v).is_file()
+        ok = _is_file(v)
     else:
         try:
             ok = Path(builtin_vehicle_path(v)).is_file()
-        except (ScenarioError, ValueError, KeyError):
+        except (ScenarioError, ValueError, KeyError, OSError):
             ok = False
     if not ok:
-        raise ScenarioError("vehicle.parameters", f"{v!r} is neither a built-in parameter set (crh380a) nor a "
+        raise ScenarioError("vehicle.parameters", f"{_short(v)} is neither a built-in parameter set (crh380a) nor a "
                             "vehicle TOML file", path)
 
 
@@ -335,8 +362,8 @@ def _check_wheel(values: dict, path: str | None) -> None:
         if builtin_profile(spec).kind != "wheel":
             raise ScenarioError("vehicle.wheel", f"the built-in {spec!r} is a rail profile, not a wheel", path)
         return
-    if not p.is_file():
-        raise ScenarioError("vehicle.wheel", f"{spec!r} is neither a built-in wheel profile nor a file", path)
+    if not _is_file(str(p)):
+        raise ScenarioError("vehicle.wheel", f"{_short(spec)} is neither a built-in wheel profile nor a file", path)
     prof = read_profile(p, kind="wheel")
     if prof.kind != "wheel":
         raise ScenarioError("vehicle.wheel", f"{p} is a {prof.kind} profile, not a wheel", path)
@@ -353,20 +380,171 @@ def load_wheel(scenario) -> object:
 #: Most snapshots a run records (each holds every section's profiles: about 0.3 MB for the default).
 MAX_SNAPSHOTS = 1000
 
+#: Work bounds checked when a scenario is read (before any run starts), from an estimate of the work:
+#: the dynamics integration steps of the whole run (profile updates x realisations x steps per passage).
+#: The 4-car unit integrates at about real time at the default step (5000 steps/s on one core,
+#: ``docs/decisions/dynamics-integrator.md``), so 2e9 steps are about 5 days of dynamics alone.
+MAX_RUN_STEPS = 2e9
+#: Results held in memory and written to ``results.nc`` (bytes): snapshots x sections x points.
+MAX_RESULTS_BYTES = 4e9
+#: Results of one snapshot at the default section spacing (500 mm): the depths and worn-profile coordinates
+#: of every section (bytes), scaled by 500 mm / ``turnout.section_spacing_mm`` for other spacings.
+SNAPSHOT_BYTES = 1e6
+#: Lower bound of the distance one multibody passage covers (m): a turnout route (CN18: 66.4 m) plus the
+#: 15 m run-in and run-out plus the 4-car unit's wheelset span (CRH380A: 95 m); 100 m keeps the estimate
+#: below the true work for any turnout, so only a scenario whose work is surely absurd is refused.
+MIN_PASSAGE_M = 100.0
+#: Conservative upper wear rate for the update estimate: the largest per-passage depth grows at most this
+#: fast at ``wear.coefficient_scale = 1`` (mm/Mt; the default run's peak grows ~0.15 mm/Mt on average,
+#: 85-95 updates of 0.05 mm to 30 Mt).
+UPPER_WEAR_RATE_MM_PER_MT = 1.0
+#: Default integrator step of the dynamics (s), used when ``dynamics.time_step_s`` is 0.
+DEFAULT_TIME_STEP_S = 2e-4
+
+
+@dataclass(frozen=True)
+class WorkEstimate:
+    """What a scenario will cost, estimated before the run (see :func:`estimate_work`).
+
+    Attributes
+    ----------
+    updates : int
+        Engine calls (profile updates): ``min(run.max_updates, max(tonnage / max_interval,
+        tonnage x upper wear rate x coefficient_scale / update_step))``, an upper estimate.
+    min_updates : int
+        Updates the run certainly needs to reach its tonnage (``tonnage / max_interval``).
+    passages : int
+        Simulated passages: ``updates x dynamics.realisations`` (multibody) or ``updates``.
+    steps_per_passage : float
+        Integration steps of one multibody passage, at least ``MIN_PASSAGE_M / speed / time_step``
+        (0 for the quasi-static model, which does not integrate).
+    steps : float
+        ``passages x steps_per_passage``.
+    results_bytes : float
+        Memory of the recorded snapshots (and of ``results.nc`` before compression).
+    """
+
+    updates: int
+    min_updates: int
+    passages: int
+    steps_per_passage: float
+    steps: float
+    results_bytes: float
+
+
+def _speed_kmh(values: dict) -> float:
+    v = values["vehicle"]["speed_kmh"]
+    return v if v > 0 else DESIGN_SPEED_KMH[values["turnout"]["route"]]
+
+
+def estimate_work(values: dict) -> WorkEstimate:
+    """Estimate the work of a scenario (``values`` as in :attr:`Scenario.values`) before running it."""
+    run = values["run"]
+    tonnage = run["tonnage_Mt"]
+    min_updates = math.ceil(tonnage / run["max_interval_Mt"] - 1e-9)
+    by_rate = tonnage * UPPER_WEAR_RATE_MM_PER_MT * values["wear"]["coefficient_scale"] / run["update_step_mm"]
+    if run["min_interval_Mt"] > 0:
+        by_rate = min(by_rate, tonnage / run["min_interval_Mt"])
+    updates = int(min(run["max_updates"], max(min_updates, math.ceil(by_rate))))
+    dyn = values["dynamics"]
+    if dyn["model"] == "multibody":
+        passages = updates * dyn["realisations"]
+        dt = dyn["time_step_s"] or DEFAULT_TIME_STEP_S
+        steps_per_passage = MIN_PASSAGE_M / (_speed_kmh(values) / 3.6) / dt
+    else:
+        passages, steps_per_passage = updates, 0.0
+    n_snap = math.floor(tonnage / run["snapshot_every_Mt"] + 1e-9) + 2  # 0, every step, and the end
+    results = n_snap * SNAPSHOT_BYTES * 500.0 / values["turnout"]["section_spacing_mm"]
+    return WorkEstimate(updates, min_updates, passages, steps_per_passage, passages * steps_per_passage, results)
+
 
 def _check_work_bounds(values: dict, path: str | None) -> None:
-    """Bounds that involve two keys: the snapshot count (memory) and the integrator step."""
+    """Bounds that involve several keys, from an estimate of the work (:func:`estimate_work`), checked
+    before any run starts: the snapshot count (memory), the interval limits, the updates the tonnage needs,
+    the integrator step, the dynamics work of the whole run and the size of the results."""
     run = values["run"]
     n = run["tonnage_Mt"] / run["snapshot_every_Mt"]
     if n > MAX_SNAPSHOTS:
         raise ScenarioError("run.snapshot_every_Mt", f"{run['tonnage_Mt']:g} Mt every {run['snapshot_every_Mt']:g} Mt "
                             f"makes {n:,.0f} snapshots; at most {MAX_SNAPSHOTS} (each holds all sections' profiles)",
                             path)
+    if run["min_interval_Mt"] > run["max_interval_Mt"]:
+        raise ScenarioError("run.min_interval_Mt", f"{run['min_interval_Mt']:g} Mt is above run.max_interval_Mt = "
+                            f"{run['max_interval_Mt']:g} Mt: the floor on the interval between updates must not "
+                            "exceed its cap", path)
     dt = values["dynamics"]["time_step_s"]
     if 0.0 < dt < 1e-6:
         raise ScenarioError("dynamics.time_step_s", f"{dt:g} s would take over 200 times the default's work; use "
                             "1e-6 to 1e-3 s, or 0 for the default", path)
+    w = estimate_work(values)
+    if w.min_updates > run["max_updates"]:
+        raise ScenarioError(
+            "run.max_updates",
+            f"{run['max_updates']} updates cannot reach run.tonnage_Mt = {run['tonnage_Mt']:g} Mt: with at most "
+            f"run.max_interval_Mt = {run['max_interval_Mt']:g} Mt between updates the run needs at least "
+            f"{w.min_updates} (it would stop early); raise run.max_updates or run.max_interval_Mt", path)
+    if w.steps > MAX_RUN_STEPS:
+        dyn = values["dynamics"]
+        step = dyn["time_step_s"] or DEFAULT_TIME_STEP_S
+        speed = _speed_kmh(values)
+        design = DESIGN_SPEED_KMH[values["turnout"]["route"]]
+        # the key that most multiplies the work over the default scenario's is the one to change
+        factors = {
+            "dynamics.time_step_s": DEFAULT_TIME_STEP_S / step,
+            "vehicle.speed_kmh": design / speed,
+            "dynamics.realisations": float(dyn["realisations"]),
+            ("run.max_updates" if w.updates == run["max_updates"] else "run.update_step_mm"):
+                w.updates / SCHEMA["run"]["max_updates"].default,
+        }
+        key = max(factors, key=factors.get)
+        section, _, name = key.partition(".")
+        raise ScenarioError(
+            key,
+            f"the run would integrate about {w.steps:.2g} dynamics steps (up to {w.updates} profile updates x "
+            f"{dyn['realisations']} realisation(s) x at least {w.steps_per_passage:.3g} steps per passage: "
+            f"{MIN_PASSAGE_M:g} m at {speed:g} km/h in steps of {step:g} s); at most {MAX_RUN_STEPS:.0e} steps "
+            f"(about 5 days on one core) are accepted. {key}: {SCHEMA[section][name].help}", path)
+    if w.results_bytes > MAX_RESULTS_BYTES:
+        spacing = values["turnout"]["section_spacing_mm"]
+        key = ("turnout.section_spacing_mm" if spacing < SCHEMA["turnout"]["section_spacing_mm"].default
+               else "run.snapshot_every_Mt")
+        raise ScenarioError(
+            key,
+            f"the results would take about {w.results_bytes / 1e9:.1f} GB (snapshots every "
+            f"{run['snapshot_every_Mt']:g} Mt of wear sections every {spacing:g} mm); at most "
+            f"{MAX_RESULTS_BYTES / 1e9:g} GB; raise turnout.section_spacing_mm or run.snapshot_every_Mt", path)
 
+
+def _check_report_sections(values: dict, path: str | None) -> None:
+    """Every ``turnout.report_sections`` entry names a section of the turnout design and some lie on the
+    route (the check :func:`turnout_wear.simulation.engine.reported_names` repeats at build time), so that
+    ``scenario check`` finds a misspelt name. Reads the design file only when the list is not empty."""
+    names = values["turnout"]["report_sections"]
+    if not names:
+        return
+    from turnout_wear.turnout.builtin import BUILTIN_TURNOUTS, builtin_design_path
+    from turnout_wear.turnout.design import read_design
+
+    t = values["turnout"]["name"]
+    try:
+        design = read_design(builtin_design_path(t) if t in BUILTIN_TURNOUTS else t)
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError("turnout.name", f"cannot read the turnout design {_short(t)}: {exc}", path) from None
+    valid = design.named_sections
+    route = values["turnout"]["route"]
+    for n in names:
+        if n not in valid:
+            close = difflib.get_close_matches(n, list(valid), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ScenarioError("turnout.report_sections", f"no section {n!r} in the turnout {t!r}{hint} (valid: "
+                                f"{', '.join(valid) or 'none'})", path)
+    on_route = [n for n in names if valid[n].rail == "point_rail"
+                or ("diverging" if valid[n].rail == "switch_rail.curved" else "straight") == route]
+    if not on_route:
+        ok = [n for n in valid if valid[n].rail == "point_rail"
+              or ("diverging" if valid[n].rail == "switch_rail.curved" else "straight") == route]
+        raise ScenarioError("turnout.report_sections", f"none of {names} lies on the {route} route (sections "
+                            f"on it: {', '.join(ok) or 'none'})", path)
 
 
 def _check_model_combination(values: dict, path: str | None) -> None:
@@ -395,11 +573,11 @@ def _check_irregularity(values: dict, path: str | None) -> None:
     the same trajectory, and the quasi-static model has no irregularity)."""
     dyn = values["dynamics"]
     irr = dyn["irregularity"]
-    if irr not in IRREGULARITY_NAMES and not Path(irr).is_file():
+    if irr not in IRREGULARITY_NAMES and not _is_file(irr):
         close = difflib.get_close_matches(irr, IRREGULARITY_NAMES, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise ScenarioError("dynamics.irregularity",
-                            f"{irr!r} is neither one of {', '.join(IRREGULARITY_NAMES)} nor an existing CSV file"
+                            f"{_short(irr)} is neither one of {', '.join(IRREGULARITY_NAMES)} nor an existing CSV file"
                             f"{hint}", path)
     n = dyn["realisations"]
     if n > 1:
@@ -444,7 +622,9 @@ def _check_model_params(field: str, values: dict, model_key: str, registry: str,
                                 path)
     try:
         cls(**params)
-    except (TypeError, ValueError) as exc:
+    except ScenarioError as exc:
+        raise ScenarioError(field, f"{name!r}: {exc.message}", path) from None
+    except Exception as exc:  # noqa: BLE001 - a model that cannot be built with these values rejects them
         raise ScenarioError(field, f"{name!r}: {exc}", path) from None
 
 

@@ -95,6 +95,10 @@ class Gaussian:
     sigma: float = 2.0
     truncate: float = 3.0
 
+    #: Largest accepted ``sigma`` (samples). A wear record has hundreds to thousands of samples; a kernel
+    #: wider than the record flattens it to its mean (``sigma = 1e9`` is a typo, not a smoothing).
+    MAX_SIGMA: ClassVar[float] = 1e4
+
     name: ClassVar[str] = "gaussian"
     references: ClassVar[tuple[str, ...]] = (
         "Haddad R.A., Akansu A.N. (1991) A class of fast Gaussian binomial filters for speech and "
@@ -102,8 +106,15 @@ class Gaussian:
     )
 
     def __post_init__(self) -> None:
+        if isinstance(self.sigma, bool) or not isinstance(self.sigma, int | float | np.number):
+            raise ValueError(f"sigma must be a number of samples, got {self.sigma!r}")
         if not (np.isfinite(self.sigma) and self.sigma >= 0):
             raise ValueError(f"sigma must be >= 0 (samples), got {self.sigma!r}")
+        if self.sigma > self.MAX_SIGMA:
+            raise ValueError(f"sigma = {self.sigma:g} samples is wider than any wear record; at most "
+                             f"{self.MAX_SIGMA:g} samples (the record itself has hundreds to thousands)")
+        if isinstance(self.truncate, bool) or not isinstance(self.truncate, int | float | np.number):
+            raise ValueError(f"truncate must be a number, got {self.truncate!r}")
         if not (np.isfinite(self.truncate) and self.truncate > 0):
             raise ValueError(f"truncate must be > 0, got {self.truncate!r}")
 
