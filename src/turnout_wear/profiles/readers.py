@@ -305,7 +305,8 @@ def check_kind_geometry(y_mm, z_mm, kind: str, detected: bool = False) -> tuple[
             and _tread_mm(y, z, below_top=False) < 20.0):
         return (f"a rail head, not a wheel: its extreme point (point {i_min}, y = {y[i_min]:.2f} mm) lies inside, "
                 f"{ends_low - z[i_min]:.1f} mm from both ends, with no tread beside it as a wheel's flange has; a "
-                "rail profile (if it is a wheel, give the file's vertical direction: z_up)", i_min)
+                "rail profile (if it is a wheel, give the file's vertical direction, z_up=True or False, or write "
+                "it as a turnout-wear CSV with '# frame: turnout-wear')", i_min)
     return None
 
 

@@ -622,8 +622,9 @@ def _check_model_params(field: str, values: dict, model_key: str, registry: str,
                                 path)
     try:
         cls(**params)
-    except ScenarioError as exc:
-        raise ScenarioError(field, f"{name!r}: {exc.message}", path) from None
+    except ScenarioError as exc:  # a model that names its parameter
+        key = f"{field}.{exc.field}" if exc.field in params else field
+        raise ScenarioError(key, f"{name!r}: {exc.message}", path) from None
     except Exception as exc:  # noqa: BLE001 - a model that cannot be built with these values rejects them
         raise ScenarioError(field, f"{name!r}: {exc}", path) from None
 

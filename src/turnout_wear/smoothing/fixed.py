@@ -11,6 +11,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from turnout_wear.errors import ScenarioError
 from turnout_wear.smoothing.base import (
     SMOOTHERS,
     check_values,
@@ -20,6 +21,19 @@ from turnout_wear.smoothing.base import (
     moving_average_full,
     odd_window,
 )
+
+#: Largest accepted window (samples) of the fixed-window smoothers: a wear record has hundreds to
+#: thousands of samples, so a wider window is a typo (and beyond 2^63 the compiled kernels cannot take it).
+MAX_WINDOW = 20001
+
+
+def _bounded_window(window) -> int:
+    """An odd window of at most :data:`MAX_WINDOW` samples; beyond, a :class:`ScenarioError` (a typed
+    ``ValueError``) naming the parameter."""
+    w = odd_window(window, "window")
+    if w > MAX_WINDOW:
+        raise ScenarioError("window", f"{w:g} samples is wider than any wear record; at most {MAX_WINDOW} samples")
+    return w
 
 
 @SMOOTHERS.register("none")
@@ -52,7 +66,7 @@ class MovingAverage:
     )
 
     def __post_init__(self) -> None:
-        odd_window(self.window, "window")
+        _bounded_window(self.window)
 
     def apply(self, values, dx: float) -> np.ndarray:
         """Smoothed copy of ``values``."""
@@ -74,7 +88,7 @@ class Median:
     references: ClassVar[tuple[str, ...]] = ("Tukey J.W. (1977) Exploratory Data Analysis. Addison-Wesley.",)
 
     def __post_init__(self) -> None:
-        odd_window(self.window, "window")
+        _bounded_window(self.window)
 
     def apply(self, values, dx: float) -> np.ndarray:
         """Smoothed copy of ``values``."""
@@ -111,8 +125,8 @@ class Gaussian:
         if not (np.isfinite(self.sigma) and self.sigma >= 0):
             raise ValueError(f"sigma must be >= 0 (samples), got {self.sigma!r}")
         if self.sigma > self.MAX_SIGMA:
-            raise ValueError(f"sigma = {self.sigma:g} samples is wider than any wear record; at most "
-                             f"{self.MAX_SIGMA:g} samples (the record itself has hundreds to thousands)")
+            raise ScenarioError("sigma", f"{self.sigma:g} samples is wider than any wear record; at most "
+                                f"{self.MAX_SIGMA:g} samples (the record itself has hundreds to thousands)")
         if isinstance(self.truncate, bool) or not isinstance(self.truncate, int | float | np.number):
             raise ValueError(f"truncate must be a number, got {self.truncate!r}")
         if not (np.isfinite(self.truncate) and self.truncate > 0):
