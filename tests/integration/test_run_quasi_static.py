@@ -36,8 +36,10 @@ def run_dir(tmp_path_factory):
 
 def test_run_directory_is_complete(run_dir):
     for name in ("scenario.toml", "results.nc", "summary.json", "report.html", "run.json",
-                 "checkpoint/state.json", "section_straight_4821.csv"):
+                 "section_straight_4821.csv"):
         assert (run_dir / name).exists(), name
+    # a finished run has nothing to resume: its checkpoint is gone unless asked to stay
+    assert not (run_dir / "checkpoint").exists()
     s = json.loads((run_dir / "summary.json").read_text())
     sec = s["sections"]["straight_4821"]
     for key in ("max_depth_mm", "wear_range_mm", "wear_rate_mm_per_Mt", "n_updates"):
@@ -109,7 +111,7 @@ def test_resume_of_an_edited_scenario_is_refused_naming_the_key(tmp_path):
     from turnout_wear.errors import CheckpointError
 
     out = tmp_path / "r"
-    run_scenario(short_scenario(**{"run.tonnage_Mt": 0.5, "run.snapshot_every_Mt": 0.5}), out)
+    run_scenario(short_scenario(**{"run.tonnage_Mt": 0.5, "run.snapshot_every_Mt": 0.5}), out, keep_checkpoint=True)
     toml = (out / "scenario.toml").read_text()
     assert 'model = "wear_work"' in toml
     (out / "scenario.toml").write_text(toml.replace('model = "wear_work"', 'model = "archard"'))
@@ -169,3 +171,10 @@ def test_a_run_with_a_measured_wheel_file(tmp_path):
                                        "run.snapshot_every_Mt": 0.5}), tmp_path / "r")
     assert s["sections"]["straight_4821"]["max_depth_mm"] > 0
     assert any("S1002" in n or "measured" in n for n in s["notes"])
+
+
+def test_checkpoint_is_kept_when_asked(tmp_path):
+    out = tmp_path / "kept"
+    run_scenario(short_scenario(**{"run.tonnage_Mt": 0.5, "run.snapshot_every_Mt": 0.5}), out, keep_checkpoint=True)
+    state = json.loads((out / "checkpoint" / "state.json").read_text())
+    assert state["history"] and json.loads((out / "run.json").read_text())["status"] == "complete"

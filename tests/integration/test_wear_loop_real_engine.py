@@ -46,8 +46,8 @@ def test_halving_the_update_step_with_the_real_engine(tmp_path):
     assert da > 0 and db > 0
     assert sa["max_depth_rail"] == sb["max_depth_rail"] == "straight_4821/switch rail"
     # both start from the same new profiles, so the first interval of the halved step is exactly half
-    ha, hb = (json.loads((tmp_path / k / "checkpoint" / "state.json").read_text())["history"] for k in "ab")
-    assert hb[0]["passages"] == pytest.approx(0.5 * ha[0]["passages"], rel=1e-9)
+    pa, pb = (xr.open_dataset(tmp_path / k / "results.nc")["update_passages"].values for k in "ab")
+    assert pb[0] == pytest.approx(0.5 * pa[0], rel=1e-9)
     assert abs(da - db) / db < 0.5
 
 

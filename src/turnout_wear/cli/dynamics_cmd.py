@@ -53,7 +53,8 @@ def _plot(ds, outdir: Path) -> list[Path]:
 @click.option("--tables", type=click.Choice(["auto", "analytic"]), default="auto", show_default=True)
 @click.option("--creep-law", type=click.Choice(["shen_hedrick_elkins", "kalker_linear", "polach"]),
               default="shen_hedrick_elkins", show_default=True)
-@click.option("--mu", type=float, default=0.3, show_default=True, help="Coefficient of friction.")
+@click.option("--mu", type=float, default=0.35, show_default=True,
+              help="Coefficient of friction (the scenario default contact.friction, the paper's f = 0.35).")
 @click.option("--dt", type=float, default=2e-4, show_default=True, help="Integration step (s).")
 @click.option("--dt-out", type=float, default=1e-3, show_default=True, help="Output interval (s).")
 @click.option("--t-end", type=float, default=None, help="Simulated time (s); default: whole route.")

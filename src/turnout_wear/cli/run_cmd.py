@@ -45,7 +45,9 @@ def _progress_bar(total_Mt: float, desc: str):
 @click.option("--workers", type=click.IntRange(0, 256), default=0, show_default=True,
               help="Processes sharing each passage's sections and contact tables (0: the available CPUs, "
                    "at most 4). Results do not depend on it.")
-def run(scenario, out_dir, resume_dir, force, tonnage, quiet, workers):
+@click.option("--keep-checkpoint", is_flag=True,
+              help="Keep the wear loop's checkpoint after the run has finished (removed by default).")
+def run(scenario, out_dir, resume_dir, force, tonnage, quiet, workers, keep_checkpoint):
     """Predict rail wear for SCENARIO (default: the built-in CN18 study, straight route, 350 km/h, 30 Mt)."""
     from turnout_wear.simulation.api import run_scenario
 
@@ -67,7 +69,7 @@ def run(scenario, out_dir, resume_dir, force, tonnage, quiet, workers):
     bar, update = (None, None) if quiet else _progress_bar(total, "wear")
     try:
         summary = run_scenario(sc, out, force=force, resume=resume_dir is not None, progress=update,
-                               workers=workers)
+                               workers=workers, keep_checkpoint=keep_checkpoint)
     finally:
         if bar is not None:
             bar.close()

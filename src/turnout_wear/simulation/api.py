@@ -90,6 +90,7 @@ def run_scenario(
     progress: Callable[[float, int], None] | None = None,
     engine_factory=None,
     workers: int | None = None,
+    keep_checkpoint: bool = False,
 ) -> dict:
     """Run a wear prediction and write its run directory; returns the summary (``summary.json``).
 
@@ -110,6 +111,9 @@ def run_scenario(
         Processes sharing each engine call (sections and contact tables); None or 0: the available
         CPUs, at most 4 (:func:`turnout_wear.simulation.workers.default_workers`). The results do not
         depend on it (bit-identical), so it is not part of the scenario.
+    keep_checkpoint : bool
+        Keep the wear loop's checkpoint (``checkpoint/``, 10-40 MB) after the run has finished; by
+        default it is removed once the results are written, since a finished run has nothing to resume.
     """
     from turnout_wear.simulation.workers import check_workers
 
@@ -130,7 +134,7 @@ def run_scenario(
                 raise
             raise output_error(out, exc) from None
         try:
-            return _run_locked(scenario, out, resume, progress, engine_factory, n_workers)
+            return _run_locked(scenario, out, resume, progress, engine_factory, n_workers, keep_checkpoint)
         except Exception as exc:
             # an OSError (read-only directory, disk full) becomes a typed error naming the file; whatever
             # the failure, no half-written file stays behind and run.json does not go on saying "running"
@@ -194,7 +198,8 @@ def _record_failure(out: Path, err: BaseException) -> None:
             pass
 
 
-def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, workers: int = 1) -> dict:
+def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, workers: int = 1,
+                keep_checkpoint: bool = False) -> dict:
     """The run itself, with the lock held and the directory prepared (:func:`_prepare_dir`)."""
     if resume:
         scenario = load_scenario(out / "scenario.toml")
@@ -262,6 +267,10 @@ def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, wor
     }
     summary = write_summary(ds, out / "summary.json", extra)
     write_sections_csv(ds, out)
+    if not keep_checkpoint:
+        # the results are written: a finished run has nothing to resume (removed before the report,
+        # which links the files that stay)
+        shutil.rmtree(out / CHECKPOINT, ignore_errors=True)
     from turnout_wear.simulation.report import write_report
 
     write_report(out, ds, summary)
