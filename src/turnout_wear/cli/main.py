@@ -55,8 +55,10 @@ def _attach() -> None:
     cli.add_command(dynamics_cmd.dynamics)
     for command in run_cmd.COMMANDS:
         cli.add_command(command)
-    from turnout_wear.cli import validate_cmd
+    from turnout_wear.cli import info_cmd, validate_cmd
 
+    for command in info_cmd.COMMANDS:
+        cli.add_command(command)
     cli.add_command(validate_cmd.validate_cmd)
     from turnout_wear.cli import sweep_cmd
 

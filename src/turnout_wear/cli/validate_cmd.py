@@ -19,10 +19,38 @@ def _parse_region(text: str) -> tuple[float, float, float, float]:
     return tuple(v * 1e-3 for v in vals)
 
 
+class MeasuredProfile(click.ParamType):
+    """A measured profile file, or ``example:NAME`` for a shipped SYNTHETIC example profile."""
+
+    name = "measured_profile"
+
+    def convert(self, value, param, ctx):
+        from turnout_wear.validation.examples import EXAMPLES, PREFIX, resolve_profile_arg
+
+        try:
+            path = resolve_profile_arg(str(value))
+        except ValueError as exc:
+            self.fail(str(exc), param, ctx)
+        if not path.is_file():
+            hint = f" (or {PREFIX}NAME for a shipped example: {', '.join(sorted(EXAMPLES))})"
+            self.fail(f"{str(value)!r}: no such file{hint}", param, ctx)
+        return str(path)
+
+
+MEASURED = MeasuredProfile()
+
+
 @click.command("validate")
-@click.argument("results", type=click.Path(exists=True, dir_okay=False))
-@click.argument("measured_profile", type=click.Path(exists=True, dir_okay=False))
-@click.option("--section", required=True, help="Section label in the results (e.g. straight_switch_4821).")
+@click.argument("results", type=click.Path(exists=True))
+@click.argument("measured_profile", required=False, type=MEASURED)
+@click.option("--section", default=None,
+              help='Results entry to compare: a section name for the rail it is named after, e.g. straight_4821 '
+                   '(its straight switch rail), or "<section>/<component>" for another rail component, e.g. '
+                   '"straight_4821/stock rail" (quote the space). `turnout-wear run-info RUN` or '
+                   '`validate --list RESULTS` lists them.')
+@click.option("--list", "list_only", is_flag=True,
+              help="List the run's results entries (the --section labels) and exit; MEASURED_PROFILE is then "
+                   "not needed.")
 @click.option("--tonnage-Mt", "tonnage", type=float, default=None,
               help="Snapshot tonnage to compare (default: the run's last).")
 @click.option("--out", "out_dir", default=None, type=click.Path(file_okay=False),
@@ -41,13 +69,45 @@ def _parse_region(text: str) -> tuple[float, float, float, float]:
               help="Compare depth against lateral position y, or against the new profile's arc length s "
                    "(for side wear on a vertical gauge face).")
 @click.option("--mirror", is_flag=True, help="Mirror the measured profile y -> -y (a left-rail measurement).")
-def validate_cmd(results, measured_profile, section, tonnage, out_dir, as_json, regions, ref_depth_mm,
+def validate_cmd(results, measured_profile, section, list_only, tonnage, out_dir, as_json, regions, ref_depth_mm,
                  threshold_mm, unit, along, mirror):
     """Align MEASURED_PROFILE (MiniProf or CSV, y z in mm) to the new profile of SECTION in RESULTS and
-    report MAE, RMSE, R^2, the ratio of maximum depths and the wear ranges."""
+    report MAE, RMSE, R^2, the ratio of maximum depths and the wear ranges.
+
+    RESULTS is a run's results.nc (or its run directory). MEASURED_PROFILE may be example:straight_4821,
+    the shipped SYNTHETIC example profile (a made-up worn straight switch rail, not a measurement):
+
+        turnout-wear validate RUN/results.nc example:straight_4821 --section straight_4821
+    """
     from turnout_wear.profiles import read_profile
+    from turnout_wear.validation.sections import results_path
     from turnout_wear.validation.validate import report_markdown, validate
 
+    if list_only:
+        from turnout_wear.cli.info_cmd import echo_sections, load_info
+
+        info = load_info(results)
+        if as_json:
+            click.echo(json.dumps(info.to_dict()["entries"]))
+        else:
+            echo_sections(info)
+        return
+    try:
+        results = str(results_path(results))
+    except FileNotFoundError as exc:
+        raise click.UsageError(str(exc)) from None
+    if measured_profile is None:
+        raise click.UsageError("missing MEASURED_PROFILE (a profile file, or example:straight_4821 for the shipped "
+                               "synthetic example); --list shows the run's entries without one")
+    if section is None:
+        from turnout_wear.validation.sections import read_run_info
+
+        try:
+            rep = [e.section_arg for e in read_run_info(results).reported]
+        except (OSError, ValueError):
+            rep = []
+        hint = f" (reported: {', '.join(rep)})" if rep else ""
+        raise click.UsageError(f"missing --section{hint}; `turnout-wear validate --list {results}` lists every entry")
     boxes = [_parse_region(r) for r in regions] or None
     try:
         measured = read_profile(measured_profile, kind="rail", unit=unit)

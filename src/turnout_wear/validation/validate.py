@@ -28,6 +28,7 @@ import numpy as np
 from turnout_wear.profiles import Profile
 from turnout_wear.validation.align import REFERENCE_DEPTH, Alignment, Box, measured_wear, surface_indices
 from turnout_wear.validation.metrics import GRID_STEP, WEAR_THRESHOLD, compare_depths, wear_rates
+from turnout_wear.validation.sections import unknown_section_message
 
 #: Variables a results file must hold.
 REQUIRED_VARIABLES = ("y_mm", "z_new_mm", "depth_mm", "y_worn_mm", "z_worn_mm")
@@ -90,7 +91,10 @@ def load_section(results_path: str | Path, section: str, tonnage_Mt: float | Non
     results_path : path
         The NetCDF results file.
     section : str
-        Section label, e.g. ``"straight_switch_4821"``.
+        Results entry label: a section name for the rail the section is named after, e.g.
+        ``"straight_4821"`` (its straight switch rail), or ``"<section>/<component>"`` for its other
+        rail components, e.g. ``"straight_4821/stock rail"`` (listed by
+        :func:`turnout_wear.validation.sections.read_run_info`, CLI ``turnout-wear run-info``).
     tonnage_Mt : float, optional
         Snapshot tonnage (Mt); default the largest.
 
@@ -113,7 +117,10 @@ def load_section(results_path: str | Path, section: str, tonnage_Mt: float | Non
             raise ValueError(f"results: {path} is not a turnout-wear results file (missing {missing or 'dims'})")
         labels = [str(s) for s in ds["section"].values]
         if section not in labels:
-            raise ValueError(f"section: {section!r} is not in {path}; available: {', '.join(labels)}")
+            rep = np.asarray(ds["reported"].values, bool) if "reported" in ds.variables else np.zeros(len(labels), bool)
+            raise ValueError(
+                unknown_section_message(section, labels, [lab for lab, r in zip(labels, rep) if r], path)
+            )
         sec = ds.sel(section=section)
         tonnages = np.asarray(ds["tonnage_Mt"].values, dtype=float)
         k = _select_tonnage(tonnages, tonnage_Mt)
