@@ -34,14 +34,15 @@ def default_block(run_dir: Path) -> str:
     return (
         f"- `{name}`: maximum depth {sec['max_depth_mm']:.3f} mm after {s['tonnage_Mt']:g} Mt, on "
         f"`{sec['max_depth_rail']}`; wear band {band}; wear rates per 5 Mt {rates} mm/Mt\n"
-        f"- {s['n_updates']} profile updates, run time {s['run_time_s'] / 60:.1f} min on one core "
+        f"- {s['n_updates']} profile updates, run time {s['run_time_s'] / 60:.1f} min with "
+        f"{s.get('workers', 1)} worker process(es) "
         f"(stages: {share})\n"
         f"- models: {json.dumps({k: v for k, v in s['models'].items() if k != 'seed_rule'})}\n"
     )
 
 
 def snapshot_block(study: Path) -> str:
-    """Maximum depth of every case group at every 5 Mt snapshot (mean +- sd over seeds), and
+    """Maximum depth of every case group at every 5 Mt snapshot (mean +- sd over seeds), per route, and
     traction / traditional with its standard error and Welch's p at each snapshot."""
     import numpy as np
 
@@ -50,30 +51,35 @@ def snapshot_block(study: Path) -> str:
     groups: dict[str, list[dict]] = {}
     for d in sorted(study.iterdir()):
         f = d / "summary.json"
-        if not f.exists() or not d.name.startswith("straight"):
+        if not f.exists():
             continue
-        groups.setdefault(d.name.rsplit("_s", 1)[0], []).append(json.loads(f.read_text())["sections"]["straight_4821"])
+        secs = json.loads(f.read_text())["sections"]
+        groups.setdefault(d.name.rsplit("_s", 1)[0], []).append(next(iter(secs.values())))
     snaps = [5.0, 10.0, 15.0, 20.0, 25.0, 30.0]
 
     def at(sec, t):
         ts = sec["snapshot_tonnage_Mt"]
         return sec["max_depth_at_snapshots_mm"][ts.index(t)] if t in ts else None
 
-    lines = ["| case (straight route) | seeds | " + " | ".join(f"{t:g} Mt" for t in snaps) + " |",
+    lines = ["| case | seeds | " + " | ".join(f"{t:g} Mt" for t in snaps) + " |",
              "|---|---|" + "---|" * len(snaps)]
-    for g, secs in groups.items():
-        cells = []
-        for t in snaps:
-            v = [x for x in (at(s, t) for s in secs) if x is not None]
-            cells.append("" if not v else (f"{np.mean(v):.3f} ± {np.std(v, ddof=1):.3f}" if len(v) > 1 else f"{v[0]:.3f}"))
-        lines.append(f"| {g.replace('straight_', '')} | {len(secs)} | " + " | ".join(cells) + " |")
-    tr, co = groups.get("straight_traction"), groups.get("straight_traditional")
-    if tr and co:
-        cells = []
-        for t in snaps:
-            r, se, p = ratio_with_uncertainty([at(s, t) for s in tr], [at(s, t) for s in co])
-            cells.append(f"{r:.2f} ± {se:.2f} (p {p:.2f})")
-        lines.append("| traction / traditional | | " + " | ".join(cells) + " |")
+    for route in ("straight", "diverging"):
+        for g, secs in groups.items():
+            if not g.startswith(route + "_"):
+                continue
+            cells = []
+            for t in snaps:
+                v = [x for x in (at(s, t) for s in secs) if x is not None]
+                cells.append("" if not v else (f"{np.mean(v):.3f} ± {np.std(v, ddof=1):.3f}" if len(v) > 1
+                                               else f"{v[0]:.3f}"))
+            lines.append(f"| {g.replace('_', ' ')} | {len(secs)} | " + " | ".join(cells) + " |")
+        tr, co = groups.get(f"{route}_traction"), groups.get(f"{route}_traditional")
+        if tr and co and len(tr) > 1 and len(co) > 1:
+            cells = []
+            for t in snaps:
+                r, se, p = ratio_with_uncertainty([at(s, t) for s in tr], [at(s, t) for s in co])
+                cells.append(f"{r:.2f} ± {se:.2f} (p {p:.2f})")
+            lines.append(f"| {route}: traction / traditional | | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -101,8 +107,13 @@ def main() -> None:
         if rows:
             t = [r["run_time_s"] for r in rows]
             u = [r["n_updates"] for r in rows]
-            print(f"\n{len(rows)} runs, {min(u)}-{max(u)} updates, {min(t) / 60:.1f}-{max(t) / 60:.1f} min each "
-                  "(two at a time on the 2-core machine)\n")
+            for route in ("straight", "diverging"):
+                sel = [r for r in rows if r["route"] == route]
+                if sel:
+                    t = [r["run_time_s"] for r in sel]
+                    u = [r["n_updates"] for r in sel]
+                    print(f"\n{route}: {len(sel)} runs, {min(u)}-{max(u)} updates, {min(t) / 60:.1f}-"
+                          f"{max(t) / 60:.1f} min each (measured as they ran, see the README for the load)\n")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,8 @@ from pathlib import Path
 import click
 import numpy as np
 
+from turnout_wear.cli.validate_cmd import MEASURED as _MEASURED  # a file or example:NAME
+
 
 def _load(scenario_path: str | None):
     from turnout_wear.simulation.scenario import default_scenario, load_scenario
@@ -151,10 +153,56 @@ def study_paper(out_dir, scenario_path, tonnage, routes, seeds, traction_scales,
     click.echo(f"wrote {Path(out_dir) / 'study.csv'}")
 
 
+def _calibration_progress():
+    """A ``progress`` callback for :func:`fit_coefficient_scale` that writes a line when each run starts
+    and ends (the case, its coefficient scale, depth and the elapsed time) and a tonnage bar while it
+    runs, all on stderr; and a function closing the bar."""
+    import sys
+
+    from tqdm.auto import tqdm
+
+    state = {"bar": None}
+
+    def close() -> None:
+        if state["bar"] is not None:
+            state["bar"].close()
+            state["bar"] = None
+
+    def update(p) -> None:
+        if p.event == "start":
+            close()
+            what = ("sensitivity run, 10 % above the fit" if p.case == "run_sensitivity"
+                    else f"run {p.run + 1} of at most {p.max_runs}")
+            tqdm.write(f"calibrate {p.case} ({what}): coefficient scale {p.factor:.4f}, target "
+                       f"{p.target_mm:.4f} mm [{p.elapsed_s:.1f} s elapsed]", file=sys.stderr)
+        elif p.event == "update":
+            total = p.tonnage_target_Mt or 1.0
+            if state["bar"] is None:
+                state["bar"] = tqdm(total=round(total, 6), desc=f"  {p.case}", unit="Mt", leave=False,
+                                    file=sys.stderr, bar_format="{desc}: {percentage:3.0f}%|{bar}| "
+                                    "{n:.2f}/{total:.2f} Mt [{elapsed}<{remaining}]{postfix}")
+            bar = state["bar"]
+            if p.message:
+                bar.set_postfix_str(p.message)
+            else:
+                bar.n = round(min(p.tonnage_Mt or 0.0, total), 6)
+                bar.set_postfix_str(f"{p.n_updates} updates")
+            bar.refresh()
+        elif p.event == "done":
+            close()
+            tqdm.write(f"calibrate {p.case}: max depth {p.depth_mm:.4f} mm at coefficient scale {p.factor:.4f} "
+                       f"({p.depth_mm / p.target_mm:.1%} of the target); run {p.run_elapsed_s:.1f} s, "
+                       f"{p.elapsed_s:.1f} s elapsed", file=sys.stderr)
+
+    return update, close
+
+
 @click.command("calibrate")
 @click.argument("scenario_path", metavar="SCENARIO", type=click.Path(exists=True, dir_okay=False))
-@click.argument("measured", type=click.Path(exists=True, dir_okay=False))
-@click.option("--section", required=True, help="Reported section the measurement belongs to.")
+@click.argument("measured", type=_MEASURED)
+@click.option("--section", required=True,
+              help="Reported section the measurement belongs to (a section name, e.g. straight_4821; the rail "
+                   "measured is --component).")
 @click.option("--component", default=None,
               help="Rail component measured (e.g. 'stock rail'); default the machined rail of the section.")
 @click.option("--tonnage-Mt", "tonnage", type=float, default=None,
@@ -164,8 +212,17 @@ def study_paper(out_dir, scenario_path, tonnage, routes, seeds, traction_scales,
 @click.option("--aligned", is_flag=True,
               help="MEASURED is already on the design baseline (no rigid alignment fit).")
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
-def calibrate(scenario_path, measured, section, component, tonnage, out_dir, aligned, as_json):
-    """Fit wear.coefficient_scale so the predicted maximum depth matches the MEASURED profile's."""
+@click.option("--rtol", type=click.FloatRange(1e-4, 0.5), default=0.01, show_default=True,
+              help="Relative tolerance on the maximum depth (short runs scatter by a few per cent: 0.03-0.05).")
+@click.option("--max-runs", type=click.IntRange(1, 50), default=5, show_default=True,
+              help="Most runs of the secant iteration (one more measures the sensitivity if the first fits).")
+@click.option("--quiet", is_flag=True, help="No progress (per-run lines and tonnage bar on stderr).")
+def calibrate(scenario_path, measured, section, component, tonnage, out_dir, aligned, as_json, rtol, max_runs,
+              quiet):
+    """Fit wear.coefficient_scale so the predicted maximum depth matches the MEASURED profile's.
+
+    Each evaluated case is a full run (in OUT/run_0, run_1, ...); progress goes to stderr. MEASURED may
+    be example:straight_4821, the shipped SYNTHETIC example profile (not a measurement)."""
     from turnout_wear.errors import ScenarioError
     from turnout_wear.simulation.calibrate import fit_coefficient_scale
     from turnout_wear.simulation.engine import new_section_profile
@@ -173,19 +230,29 @@ def calibrate(scenario_path, measured, section, component, tonnage, out_dir, ali
 
     sc = _load(scenario_path)
     new = new_section_profile(sc, section, component)
-    try:
-        if aligned:
-            from turnout_wear.profiles import read_profile
+    from turnout_wear.profiles import read_profile
 
-            d = normal_depth(new, read_profile(measured, kind="rail"))[surface_indices(new)]
+    try:
+        prof = read_profile(measured, kind="rail")
+        if aligned:
+            d = normal_depth(new, prof)[surface_indices(new)]
             target = float(np.nanmax(d)) if np.any(np.isfinite(d)) else float("nan")
         else:
-            target = measured_wear_depth(new, measured)
+            target = measured_wear_depth(new, prof)
     except ValueError as exc:
         raise ScenarioError("MEASURED", f"{measured}: {exc}") from None
+    if prof.meta.get("synthetic"):
+        click.echo(f"note: {measured} is a SYNTHETIC example profile, not a measurement: the fitted factor "
+                   "says nothing about real wear", err=True)
     if not target > 0:
         raise ScenarioError("MEASURED", f"{measured}: no wear measured against the new {section} profile")
-    res = fit_coefficient_scale(sc, target * 1e3, section, out_dir, tonnage_Mt=tonnage)
+    update, close = (None, None) if quiet else _calibration_progress()
+    try:
+        res = fit_coefficient_scale(sc, target * 1e3, section, out_dir, tonnage_Mt=tonnage, rtol=rtol,
+                                    max_runs=max_runs, progress=update)
+    finally:
+        if close is not None:
+            close()
     out = {"factor": res.factor, "sensitivity_dlnD_dlnf": res.sensitivity, "predicted_mm": res.predicted_mm,
            "measured_mm": res.target_mm, "runs": res.runs, "scenario": res.scenario_path}
     if as_json:

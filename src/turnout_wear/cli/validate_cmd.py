@@ -77,7 +77,10 @@ def validate_cmd(results, measured_profile, section, list_only, tonnage, out_dir
     RESULTS is a run's results.nc (or its run directory). MEASURED_PROFILE may be example:straight_4821,
     the shipped SYNTHETIC example profile (a made-up worn straight switch rail, not a measurement):
 
+    \b
+        turnout-wear run-info RUN        # the --section labels of the run
         turnout-wear validate RUN/results.nc example:straight_4821 --section straight_4821
+        turnout-wear validate RUN/results.nc measured.ban --section "straight_4821/stock rail"
     """
     from turnout_wear.profiles import read_profile
     from turnout_wear.validation.sections import results_path
@@ -128,7 +131,13 @@ def validate_cmd(results, measured_profile, section, list_only, tonnage, out_dir
         )
     except ValueError as exc:
         raise click.UsageError(str(exc)) from exc
+    synthetic = bool(measured.meta.get("synthetic"))
+    if synthetic:
+        click.echo(f"note: {measured_profile} is a SYNTHETIC example profile, not a measurement: agreement "
+                   "with it says nothing about the model", err=True)
     summary = rep.to_dict()
+    summary["measured_profile"] = str(measured_profile)
+    summary["measured_synthetic"] = synthetic
     if out_dir is not None:
         from turnout_wear.plotting.validation import plot_validation
 

@@ -24,3 +24,64 @@ def test_secant_on_log_depth_recovers_a_power_law(tmp_path, k):
     assert res.factor == pytest.approx((target / c) ** (1 / k), rel=2e-3)
     assert res.sensitivity == pytest.approx(k, rel=1e-6)
     assert (tmp_path / "calibrated.toml").exists()
+
+
+def test_progress_reports_every_run_with_case_factor_depth_and_time(tmp_path):
+    events = []
+    res = fit_coefficient_scale(default_scenario(), 0.44, SECTION, tmp_path, runner=fake_runner(0.25, 0.9),
+                                rtol=1e-3, progress=events.append)
+    # the fake runner takes no progress=: only start and done, one pair per run, in order
+    assert [e.event for e in events] == ["start", "done"] * len(res.runs)
+    done = [e for e in events if e.event == "done"]
+    assert [e.case for e in done] == [f"run_{i}" for i in range(len(res.runs))]
+    assert [(e.factor, e.depth_mm) for e in done] == [pytest.approx(r) for r in res.runs]
+    assert all(e.target_mm == 0.44 and e.max_runs == 5 for e in events)
+    assert all(e.depth_mm is None for e in events if e.event == "start")
+    t = [e.elapsed_s for e in events]
+    assert t == sorted(t) and all(e.run_elapsed_s <= e.elapsed_s for e in events)
+
+
+def test_progress_forwards_the_run_progress_of_a_runner_that_takes_it(tmp_path):
+    def runner(sc, out, force=True, progress=None):
+        progress(0.0, "building the turnout sections")
+        for i, t in enumerate((0.5, 1.0), start=1):
+            progress(t, i)
+        return {"sections": {SECTION: {"max_depth_mm": 0.44 * sc["wear.coefficient_scale"]}}}
+
+    events = []
+    res = fit_coefficient_scale(default_scenario().with_overrides({"run.tonnage_Mt": 1.0}), 0.44, SECTION, tmp_path,
+                                runner=runner, progress=events.append)
+    # converged at once: the sensitivity run follows
+    assert [e.case for e in events if e.event == "done"] == ["run_0", "run_sensitivity"]
+    assert len(res.runs) == 2
+    ups = [e for e in events if e.event == "update" and e.case == "run_0"]
+    assert ups[0].message == "building the turnout sections" and ups[0].n_updates is None
+    assert [(e.tonnage_Mt, e.n_updates, e.tonnage_target_Mt) for e in ups[1:]] == [(0.5, 1, 1.0), (1.0, 2, 1.0)]
+
+
+def test_a_flat_secant_does_not_throw_the_factor_off(tmp_path):
+    """Depths that scatter (D nearly flat between two nearby factors) once gave d ln D / d ln f ~ 0.1 and
+    a next factor far away; the step now keeps the sensitivity within STEP_SENSITIVITY."""
+    from turnout_wear.simulation.calibrate import STEP_SENSITIVITY
+
+    depths = iter([0.30, 0.45, 0.4501, 0.4402])
+
+    def runner(sc, out, force=True):
+        return {"sections": {SECTION: {"max_depth_mm": next(depths)}}}
+
+    res = fit_coefficient_scale(default_scenario(), 0.44, SECTION, tmp_path, runner=runner, rtol=1e-3)
+    f = [r[0] for r in res.runs]
+    # the secant through runs 1 and 2 is -0.01 (the next factor would be 8.6 times run 2's); the step
+    # takes the lower bound instead
+    assert len(f) == 4
+    assert f[3] == pytest.approx(f[2] * (0.44 / 0.4501) ** (1 / STEP_SENSITIVITY[0]))
+
+
+def test_no_convergence_says_how_to_loosen(tmp_path):
+    from turnout_wear.errors import ConvergenceError
+
+    def runner(sc, out, force=True):
+        return {"sections": {SECTION: {"max_depth_mm": 0.44 * (1.05 if sc["wear.coefficient_scale"] > 1.2 else 0.8)}}}
+
+    with pytest.raises(ConvergenceError, match=r"--rtol.*--max-runs"):
+        fit_coefficient_scale(default_scenario(), 0.44, SECTION, tmp_path, runner=runner, max_runs=3)
