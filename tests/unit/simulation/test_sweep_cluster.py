@@ -108,7 +108,10 @@ def test_resumed_sweep_skips_finished_cases_and_resumes_interrupted_ones(client,
     with pytest.raises(Interrupt):
         run_scenario(cut.scenario, out / "cases" / cut.id, engine_factory=_analytic.build_run,
                      progress=stop_after_two)
-    assert json.loads((out / "cases" / cut.id / "run.json").read_text())["status"] == "running"
+    # the failure is recorded, the checkpoint stays: the sweep resumes the case from it
+    status = json.loads((out / "cases" / cut.id / "run.json").read_text())
+    assert status["status"] == "failed" and status["error"] == "Interrupt"
+    assert (out / "cases" / cut.id / "checkpoint" / "state.json").exists()
     outcome = run_sweep(sw, out, client=client, engine_factory=ENGINE)
     assert outcome.records[done.id]["action"] == "skip"
     assert outcome.records[cut.id]["action"] == "resume"
