@@ -31,6 +31,9 @@ REFERENCES = (
     "(German high-speed track irregularity spectra, low and high interference).",
 )
 
+#: Positions per block of the harmonic sum in :func:`synthesise`.
+SYNTH_BLOCK = 128
+
 SPECTRA = {
     "german_low": {"Av": 4.032e-7, "Aa": 2.119e-7, "Wc": 0.8246, "Wr": 0.0206},
     "german_high": {"Av": 1.080e-6, "Aa": 6.125e-7, "Wc": 0.8246, "Wr": 0.0206},
@@ -77,7 +80,12 @@ def synthesise(x, kind: str = "german_low", wavelengths=(1.0, 120.0), n: int = 2
     for d, direction in enumerate(("lateral", "vertical")):
         amp = np.sqrt(2.0 * german_psd(W, kind, direction) * dW)
         ph = rng.uniform(0, 2 * np.pi, n)
-        u = (amp[None, :] * np.cos(np.outer(x, W) + ph[None, :])).sum(axis=1)
+        u = np.empty(x.size)
+        # in blocks of positions: the same per-position sums (bit for bit) at a fraction of the memory
+        # traffic of one (positions x harmonics) array
+        for a in range(0, x.size, SYNTH_BLOCK):
+            xb = x[a:a + SYNTH_BLOCK]
+            u[a:a + SYNTH_BLOCK] = (amp[None, :] * np.cos(np.outer(xb, W) + ph[None, :])).sum(axis=1)
         irr[:, 0, d] = u
         irr[:, 1, d] = u
     return x, irr

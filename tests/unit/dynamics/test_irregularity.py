@@ -35,3 +35,20 @@ def test_irregularity_excites_the_vehicle_and_bad_files_are_named(tmp_path):
     p.write_text("x_m,left_y_mm\n0,1\n")
     with pytest.raises(ScenarioError, match="columns"):
         read_irregularity(p)
+
+
+def test_synthesis_is_the_spectral_sum_at_every_position():
+    """The synthesised alignment is u(x) = sum_k sqrt(2 S(W_k) dW) cos(W_k x + phi_k) with the phases
+    the seed draws (the spectral representation), at every position, also across the blocks in
+    which it is computed."""
+    x = np.linspace(-20.0, 30.0, 517)  # several blocks, the last one partial
+    lo, hi, n, seed = 1.0, 120.0, 300, 11
+    _, irr = synthesise(x, "german_low", wavelengths=(lo, hi), n=n, seed=seed)
+    W = np.linspace(2 * np.pi / hi, 2 * np.pi / lo, n)
+    rng = np.random.default_rng(seed)
+    for d, direction in enumerate(("lateral", "vertical")):
+        amp = np.sqrt(2.0 * german_psd(W, "german_low", direction) * (W[1] - W[0]))
+        ph = rng.uniform(0, 2 * np.pi, n)
+        expect = np.array([np.sum(amp * np.cos(W * xi + ph)) for xi in x])
+        np.testing.assert_allclose(irr[:, 0, d], expect, rtol=0, atol=1e-12 * np.abs(expect).max())
+        np.testing.assert_array_equal(irr[:, 0, d], irr[:, 1, d])
