@@ -21,7 +21,7 @@ def _progress_bar(total_Mt: float, desc: str):
     from tqdm.auto import tqdm
 
     bar = tqdm(total=round(total_Mt, 6), desc=desc, unit="Mt", bar_format=(
-        "{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} Mt [{elapsed}<{remaining}] {postfix}"))
+        "{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} Mt [{elapsed}<{remaining}]{postfix}"))
 
     def update(tonnage: float, n_updates: int | str) -> None:
         """Progress after a profile update, or (``n_updates`` a string) what the run is doing now."""
