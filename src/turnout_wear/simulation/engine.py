@@ -243,6 +243,12 @@ class WearEngine:
         by_x: dict[float, dict[str, SectionState]] = {}
         for s in sections:
             by_x.setdefault(s.x, {})[s.side] = s
+        one_sided = [x for x, pair in by_x.items() if set(pair) != {"left", "right"}]
+        if one_sided:
+            # the track section of a position is built from both rails (the wheelset touches both)
+            raise ValueError(f"the wear of a passage needs the sections of both sides at every position; "
+                             f"x = {', '.join(f'{x:.3f}' for x in sorted(one_sided))} m has only "
+                             f"{', '.join(sorted(by_x[one_sided[0]]))}")
         xs = np.array(sorted(by_x))
         self._patch_cache = {}
         t0 = time.perf_counter()

@@ -87,3 +87,4 @@ def test_engine_call_is_bit_identical_with_two_workers():
     assert worn > 3
     assert serial.info == parallel.info
 
+
