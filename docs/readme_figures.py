@@ -25,8 +25,9 @@ def default_block(run_dir: Path) -> str:
     s = json.loads((run_dir / "summary.json").read_text())
     name = "straight_4821" if "straight_4821" in s["sections"] else next(iter(s["sections"]))
     sec = s["sections"][name]
-    rng = sec["wear_range_mm"]
-    band = f"{rng[0]:.1f} to {rng[1]:.1f} mm" if rng else "none above 0.01 mm"
+    comp = sec["max_depth_rail"].split("/")[-1]
+    rng = (sec.get("wear_range_by_component_mm") or {}).get(comp) or sec["wear_range_mm"]
+    band = f"{rng[0]:.1f} to {rng[1]:.1f} mm (route frame y, on the {comp})" if rng else "none above 0.01 mm"
     rates = ", ".join(f"{r:.4f}" for r in sec["wear_rate_mm_per_Mt"])
     st = s.get("stage_time_s", {})
     total = sum(st.values()) or 1.0
