@@ -440,27 +440,65 @@ def _check_no_backtracking(y: np.ndarray, z: np.ndarray, name: str, index: np.nd
 
 
 def _piecewise_spline_derivatives(s, y, z, kinks, sigma=SPLINE_SIGMA):
-    """First and second derivatives of ``y(s)`` and ``z(s)`` by smoothing splines between kinks."""
+    """First and second derivatives of ``y(s)`` and ``z(s)`` by smoothing splines between kinks.
+
+    Neighbouring pieces share their boundary point; the later piece's value is kept there. Each piece
+    therefore sets all its points but its last one (the last piece all of them).
+    """
     from scipy.interpolate import UnivariateSpline
 
     n = s.size
     out = [np.zeros(n) for _ in range(4)]
     bounds = np.concatenate([[0], np.asarray(kinks, int), [n - 1]])
-    for a, b in zip(bounds[:-1], bounds[1:]):
+    short: dict[int, list[np.ndarray]] = {}
+    last = bounds.size - 2
+    for j, (a, b) in enumerate(zip(bounds[:-1], bounds[1:])):
         idx = np.arange(a, b + 1)
-        ss = s[idx]
+        keep = idx if j == last else idx[:-1]
         if idx.size >= 6:
+            ss = s[idx]
             k = 5 if idx.size >= 8 else 3
             smooth = idx.size * sigma**2
             for comp, vals in ((0, y[idx]), (1, z[idx])):
                 sp = UnivariateSpline(ss, vals, k=k, s=smooth)
-                out[comp][idx] = sp.derivative(1)(ss)
-                out[comp + 2][idx] = sp.derivative(2)(ss)
+                out[comp][keep] = sp.derivative(1)(ss)[: keep.size]
+                out[comp + 2][keep] = sp.derivative(2)(ss)[: keep.size]
         else:
-            # too few points for a spline: finite differences; a straight piece has zero curvature
-            for comp, vals in ((0, y[idx]), (1, z[idx])):
-                d1 = np.gradient(vals, ss) if idx.size > 1 else np.zeros(1)
-                d2 = np.gradient(d1, ss) if idx.size > 2 else np.zeros(idx.size)
-                out[comp][idx] = d1
-                out[comp + 2][idx] = d2
+            short.setdefault(idx.size, []).append(idx if j != last else np.append(idx, -1))
+    # too few points for a spline: finite differences (a straight piece has zero curvature), for all
+    # pieces of one length at once (worn profiles have hundreds of such pieces); the last piece of the
+    # profile is marked by a trailing -1
+    for m, pieces in short.items():
+        final = [p for p in pieces if p[-1] == -1]
+        rows = np.array([p for p in pieces if p[-1] != -1] + [p[:-1] for p in final])
+        ss = s[rows]
+        for comp, vals in ((0, y[rows]), (1, z[rows])):
+            d1 = _rows_gradient(vals, ss) if m > 1 else np.zeros_like(vals)
+            d2 = _rows_gradient(d1, ss) if m > 2 else np.zeros_like(vals)
+            for o, d in ((comp, d1), (comp + 2, d2)):
+                out[o][rows[:, :-1]] = d[:, :-1]
+                if final:
+                    out[o][rows[-1, -1]] = d[-1, -1]
     return out[0], out[1], out[2], out[3]
+
+
+def _rows_gradient(f: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``numpy.gradient(f[i], x[i])`` for every row ``i`` at once (second-order interior, first-order
+    edges), with numpy's own formulas: the central difference where a row's spacing is uniform, the
+    three-point non-uniform formula elsewhere (so the values are numpy's)."""
+    dx = np.diff(x, axis=1)
+    out = np.empty_like(f)
+    out[:, 0] = (f[:, 1] - f[:, 0]) / dx[:, 0]
+    out[:, -1] = (f[:, -1] - f[:, -2]) / dx[:, -1]
+    if f.shape[1] > 2:
+        dx1, dx2 = dx[:, :-1], dx[:, 1:]
+        a = -(dx2) / (dx1 * (dx1 + dx2))
+        b = (dx2 - dx1) / (dx1 * dx2)
+        c = dx1 / (dx2 * (dx1 + dx2))
+        inner = a * f[:, :-2] + b * f[:, 1:-1] + c * f[:, 2:]
+        uniform = np.all(dx == dx[:, :1], axis=1)
+        if np.any(uniform):
+            central = (f[:, 2:] - f[:, :-2]) / (2.0 * dx[:, :1])
+            inner[uniform] = central[uniform]
+        out[:, 1:-1] = inner
+    return out

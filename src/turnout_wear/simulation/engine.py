@@ -252,6 +252,12 @@ class WearEngine:
         xs = np.array(sorted(by_x))
         self._patch_cache = {}
         t0 = time.perf_counter()
+        if self.workers > 1:
+            # the worn profiles and their spline derivatives (cached on the profiles) once, here: forked
+            # workers inherit them, where each would otherwise compute and lose its own copy
+            for sec in sections:
+                for c in sec.components:
+                    c.current().slope_angle()
         passes = self.passage.passes(self, by_x, xs, update_index=update_index)
         timings["dynamics"] += time.perf_counter() - t0
         depth = {s.name: [np.zeros(c.base.n_points) for c in s.components] for s in sections}

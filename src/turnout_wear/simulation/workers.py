@@ -15,6 +15,7 @@ simulated, the compiled numba kernels) without pickling it; only the results tra
 
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import os
 from collections.abc import Callable, Sequence
@@ -93,6 +94,9 @@ def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int) -> li
         return [fn(item) for item in items]
     parts = [[items[i] for i in r] for r in chunks(len(items), workers)]
     _TASK = (fn, parts)
+    # objects alive now are never collected in the workers: the collector would otherwise write to
+    # every object header and copy the parent's memory page by page (copy-on-write)
+    gc.freeze()
     try:
         ctx = multiprocessing.get_context("fork")
         with ProcessPoolExecutor(max_workers=len(parts) - 1, mp_context=ctx) as pool:
@@ -101,6 +105,7 @@ def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int) -> li
             rest = [f.result() for f in futures]
     finally:
         _TASK = None
+        gc.unfreeze()
     out = first
     for r in rest:
         out.extend(r)
