@@ -250,9 +250,95 @@ class Profile:
         return new
 
     def point_at(self, s: Any) -> tuple[np.ndarray, np.ndarray]:
-        """Points at arc length(s) ``s`` (m), linear along the polyline."""
+        """Points at arc length(s) ``s`` (m), linear along the polyline.
+
+        Between two points this is the chord, whose sag below the curve is ``kappa L^2 / 8`` for a
+        spacing ``L`` at curvature ``kappa`` (2.3 um for the 0.6 mm spacing of the S1002 file at its
+        50 1/m flange root). Contact geometry uses :meth:`smooth_point_at`.
+        """
         s = np.asarray(s, float)
         return np.interp(s, self.s, self.y), np.interp(s, self.s, self.z)
+
+    def smooth_point_at(self, s: Any) -> tuple[np.ndarray, np.ndarray]:
+        """Points at arc length(s) ``s`` (m) on the profile's smooth representation.
+
+        The smooth representation is the spline family the slopes and curvatures come from
+        (:meth:`slope_angle`, :meth:`curvature`), passed through the points: splines ``y(s), z(s)`` of
+        degree 5 (3 for 6-7 points), fitted separately between kinks, interpolating the points. For an
+        exact profile (``meta["spline_sigma"] = 0``: the benchmark files, the constructed built-ins)
+        it is the very spline of the curvatures. For a measured one (smoothing spline of noise level
+        ``sigma``, default :data:`SPLINE_SIGMA`, for the curvatures) it is its interpolating sibling:
+        the smoothing spline deviates from the points by about ``sigma`` and flattens arcs by a fraction
+        of it, which at the micrometre level moves contact points (EN 15302 Delta_r: jumps displaced by
+        more than the 0.1 mm of the reference tables with a 1 um smoothing spline on the standard's exact
+        profiles), while the interpolating spline keeps every point and only removes the chord sag
+        ``kappa L^2 / 8`` between them. ``s`` is the polyline's arc length, the splines' parameter.
+        Pieces of fewer than 6 points have no spline and are the polyline itself (linear, as
+        :meth:`point_at`); on a shared kink point the later piece's value is returned (the point itself).
+        Outside ``[0, length]`` the end points are returned (:func:`numpy.interp` clamps), as
+        :meth:`point_at`.
+
+        Returns
+        -------
+        y, z : ndarray
+            Coordinates (m), shape of ``s``.
+        """
+        sq = np.asarray(s, float)
+        flat = np.atleast_1d(sq).ravel()
+        y = np.interp(flat, self.s, self.y)
+        z = np.interp(flat, self.s, self.z)
+        pieces = self._geometry_pieces
+        if pieces and flat.size:
+            s_lo = np.array([self.s[a] for a, _, _, _ in pieces])
+            s_hi = np.array([self.s[b] for _, b, _, _ in pieces])
+            last = self.s[-1]
+            # piece of every query: the last piece starting at or before it (the later piece owns a
+            # shared kink point); queries beyond its end belong to no spline piece
+            k = np.searchsorted(s_lo, flat, side="right") - 1
+            inside = (k >= 0) & (flat >= 0.0) & (flat <= last)
+            ki = k[inside]
+            inside[inside] &= (flat[inside] < s_hi[ki]) | (s_hi[ki] >= last)
+            idx = np.flatnonzero(inside)
+            if idx.size:
+                order = idx[np.argsort(k[idx], kind="stable")]
+                ks = k[order]
+                starts = np.flatnonzero(np.r_[True, ks[1:] != ks[:-1]])
+                ends = np.r_[starts[1:], ks.size]
+                for a, b in zip(starts, ends):
+                    q = order[a:b]
+                    _, _, sy, sz = pieces[int(ks[a])]
+                    y[q] = sy(flat[q])
+                    z[q] = sz(flat[q])
+        if np.ndim(sq) == 0:
+            return np.float64(y[0]), np.float64(z[0])
+        return y.reshape(sq.shape), z.reshape(sq.shape)
+
+    def smooth_polyline(self, step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The smooth representation (:meth:`smooth_point_at`) sampled at most ``step`` (m) apart.
+
+        Samples at a uniform arc-length step, plus every point of the profile (kinks stay corners). A chord of this polyline sags ``kappa step^2 / 8`` below the smooth
+        curve (0.004 um at 25 um and 50 1/m).
+
+        Returns
+        -------
+        s, y, z : ndarray
+            Arc-length parameter (the polyline's, m) and coordinates (m) of the samples, increasing
+            ``s``.
+        """
+        if not step > 0:
+            raise ValueError(f"step must be positive, got {step}")
+        # the contact geometry samples the same rail component once per table and per passage
+        # section: kept per step on the (immutable) profile, read-only
+        cache = self.__dict__.setdefault("_smooth_polylines", {})
+        key = float(step)
+        if key not in cache:
+            n = max(int(math.ceil(self.length / step)), 1)
+            s_new = np.union1d(np.linspace(0.0, self.length, n + 1), self.s)
+            y, z = self.smooth_point_at(s_new)
+            for a in (s_new, y, z):
+                a.flags.writeable = False
+            cache[key] = (s_new, y, z)
+        return cache[key]
 
     def resample(self, step: float) -> Profile:
         """Resample at a uniform arc-length step (m), keeping both end points.
@@ -292,6 +378,21 @@ class Profile:
         return k
 
     @cached_property
+    def _geometry_pieces(self) -> list:
+        """The interpolating splines between kinks (:meth:`smooth_point_at`): :attr:`_spline_pieces` when
+        the profile is exact (``spline_sigma = 0``), else fitted with ``sigma = 0``."""
+        if float(self.meta.get("spline_sigma", SPLINE_SIGMA)) == 0.0:
+            return self._spline_pieces
+        return _piecewise_splines(self.s, self.y, self.z, self.kinks, 0.0)
+
+    @cached_property
+    def _spline_pieces(self) -> list:
+        """The smoothing splines between kinks: ``(a, b, spline_y, spline_z)`` per piece of at least 6
+        points (point indices ``a..b`` inclusive; :func:`_piecewise_splines`)."""
+        sigma = float(self.meta.get("spline_sigma", SPLINE_SIGMA))
+        return _piecewise_splines(self.s, self.y, self.z, self.kinks, sigma)
+
+    @cached_property
     def _spline_derivatives(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """First and second derivatives of y(s), z(s) at the points, piecewise between kinks.
 
@@ -300,7 +401,8 @@ class Profile:
         smoothing blurs the curvature jumps at the tangent points of their arcs.
         """
         sigma = float(self.meta.get("spline_sigma", SPLINE_SIGMA))
-        return _piecewise_spline_derivatives(self.s, self.y, self.z, self.kinks, sigma)
+        return _piecewise_spline_derivatives(self.s, self.y, self.z, self.kinks, sigma,
+                                             splines=self._spline_pieces)
 
     def slope_angle(self) -> np.ndarray:
         """Tangent angle ``atan2(dz/ds, dy/ds)`` at every point (rad), from the smoothing spline."""
@@ -439,17 +541,45 @@ def _check_no_backtracking(y: np.ndarray, z: np.ndarray, name: str, index: np.nd
             f"{retrace or ': a spike'}", k_given)
 
 
-def _piecewise_spline_derivatives(s, y, z, kinks, sigma=SPLINE_SIGMA):
-    """First and second derivatives of ``y(s)`` and ``z(s)`` by smoothing splines between kinks.
+def _piecewise_splines(s, y, z, kinks, sigma=SPLINE_SIGMA) -> list:
+    """Smoothing splines ``y(s)``, ``z(s)`` of every piece between kinks with at least 6 points.
 
-    Neighbouring pieces share their boundary point; the later piece's value is kept there. Each piece
-    therefore sets all its points but its last one (the last piece all of them).
+    Degree 5 (3 for 6-7 points), smoothing factor ``n sigma^2`` (scipy's ``UnivariateSpline``: the
+    residual sum of squares of the ``n`` points, so ``sigma`` is the rms deviation from the points).
+
+    Returns
+    -------
+    list of (a, b, spline_y, spline_z)
+        Point indices ``a..b`` (inclusive) of the piece and its two splines, in profile order.
     """
     from scipy.interpolate import UnivariateSpline
 
     n = s.size
+    bounds = np.concatenate([[0], np.asarray(kinks, int), [n - 1]])
+    out = []
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        if b - a + 1 >= 6:
+            ss = s[a:b + 1]
+            k = 5 if b - a + 1 >= 8 else 3
+            smooth = (b - a + 1) * sigma**2
+            out.append((int(a), int(b), UnivariateSpline(ss, y[a:b + 1], k=k, s=smooth),
+                        UnivariateSpline(ss, z[a:b + 1], k=k, s=smooth)))
+    return out
+
+
+def _piecewise_spline_derivatives(s, y, z, kinks, sigma=SPLINE_SIGMA, splines=None):
+    """First and second derivatives of ``y(s)`` and ``z(s)`` by smoothing splines between kinks.
+
+    Neighbouring pieces share their boundary point; the later piece's value is kept there. Each piece
+    therefore sets all its points but its last one (the last piece all of them). ``splines``: the
+    pieces' splines if already fitted (:func:`_piecewise_splines` of the same arguments).
+    """
+    n = s.size
     out = [np.zeros(n) for _ in range(4)]
     bounds = np.concatenate([[0], np.asarray(kinks, int), [n - 1]])
+    if splines is None:
+        splines = _piecewise_splines(s, y, z, kinks, sigma)
+    fitted = {a: (sy, sz) for a, _, sy, sz in splines}
     short: dict[int, list[np.ndarray]] = {}
     last = bounds.size - 2
     for j, (a, b) in enumerate(zip(bounds[:-1], bounds[1:])):
@@ -457,10 +587,7 @@ def _piecewise_spline_derivatives(s, y, z, kinks, sigma=SPLINE_SIGMA):
         keep = idx if j == last else idx[:-1]
         if idx.size >= 6:
             ss = s[idx]
-            k = 5 if idx.size >= 8 else 3
-            smooth = idx.size * sigma**2
-            for comp, vals in ((0, y[idx]), (1, z[idx])):
-                sp = UnivariateSpline(ss, vals, k=k, s=smooth)
+            for comp, sp in ((0, fitted[int(a)][0]), (1, fitted[int(a)][1])):
                 out[comp][keep] = sp.derivative(1)(ss)[: keep.size]
                 out[comp + 2][keep] = sp.derivative(2)(ss)[: keep.size]
         else:

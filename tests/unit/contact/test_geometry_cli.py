@@ -44,7 +44,9 @@ def test_geometry_json_schema_and_symmetry(tmp_path):
         rb = [c for c in b["contacts"] if c["side"] == "right"][0]
         assert la["y_wheel_mm"] == pytest.approx(rb["y_wheel_mm"], abs=1e-6)
         assert la["angle_deg"] == pytest.approx(rb["angle_deg"], abs=1e-6)
-    assert by_y[0.0]["delta_r_mm"] == pytest.approx(0.0, abs=1e-9)
+    # the roll is solved to equal gaps within 1e-10 m (starting from the previous shift's roll), i.e. to
+    # about 1e-10 rad; near the centre dDelta_r/droll is about 0.15 m: Delta_r(0) = 0 within 1e-7 mm
+    assert by_y[0.0]["delta_r_mm"] == pytest.approx(0.0, abs=1e-7)
     assert (tmp_path / "g.png").stat().st_size > 1000
     lines = (tmp_path / "g.csv").read_text().splitlines()
     assert lines[0].startswith("y_mm,roll_rad,delta_r_mm") and len(lines) == 42

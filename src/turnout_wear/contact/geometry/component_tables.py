@@ -34,7 +34,12 @@ import numpy as np
 from turnout_wear.contact.geometry import kernels as kn
 from turnout_wear.contact.geometry.search import PROMINENCE, prepared, roll_height
 from turnout_wear.contact.geometry.tables import _SLOT_FIELDS, DEFAULT_Y, StackedTables
-from turnout_wear.contact.geometry.wheelset import WHEEL_STEP, TrackSection, WheelsetGeometry
+from turnout_wear.contact.geometry.wheelset import (
+    WHEEL_STEP,
+    TrackSection,
+    WheelsetGeometry,
+    smooth_component,
+)
 
 #: Local minima up to this gap are reported per component (m): far enough for every point a dynamic
 #: run can reach, so that points appear with a large gap (no force jump).
@@ -114,8 +119,7 @@ def _component_rails(section: TrackSection, side: str, grid_u0: float, h: float,
     crown = np.zeros(m)
     centre = np.zeros(m)
     for k, (p, p0) in enumerate(zip(comps, raw)):
-        zk, sk = rail_envelope(np.ascontiguousarray(p.y), np.ascontiguousarray(p.z),
-                               np.ascontiguousarray(p0.s), grid)
+        zk, sk = rail_envelope(*smooth_component(p0, section.component_cant(p0)), grid)
         ok = np.isfinite(zk)
         ang = np.unwrap(p0.slope_angle()) + section.component_cant(p0)
         z[k, ok] = zk[ok]

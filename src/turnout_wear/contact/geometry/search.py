@@ -21,8 +21,9 @@ from turnout_wear.contact.patch import ContactPoint
 MAX_GAP = 0.5e-3
 #: Two minima count as separate contact points only if the gap rises by this much between them (m).
 PROMINENCE = 5.0e-6
-#: Half-width of the gap function across the potential patch (m) and its step.
-PATCH_HALF_WIDTH = 12.0e-3
+#: Half-width of the gap function across the potential patch (m) and its step. 20 mm: a near-conformal
+#: tread patch reaches 14 mm across (S1002 on UIC60 at 0.5 mm shift; docs/decisions/semi-hertz-smooth-gap.md).
+PATCH_HALF_WIDTH = 20.0e-3
 PATCH_STEP = 0.1e-3
 SIDES = ("left", "right")
 STATUS_TEXT = {

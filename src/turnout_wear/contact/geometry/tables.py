@@ -23,7 +23,7 @@ from turnout_wear.contact.geometry.search import MAX_GAP, PROMINENCE, STATUS_TEX
 from turnout_wear.contact.geometry.wheelset import TrackSection, WheelsetGeometry, gauge_point
 
 #: Bump when the table content or layout changes, so stale caches are not reused.
-TABLE_VERSION = "geometry-tables-1"
+TABLE_VERSION = "geometry-tables-2"  # 2: profiles sampled on their splines (smooth gap functions)
 #: Default lateral shifts of a table: -15 to +15 mm in 0.1 mm steps (m).
 DEFAULT_Y = np.round(np.linspace(-15.0, 15.0, 301), 10) * 1e-3
 #: Environment variable naming the cache directory.

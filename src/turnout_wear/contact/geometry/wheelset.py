@@ -37,6 +37,9 @@ TAPING_FROM_BACK = 0.070
 WHEEL_STEP = 1.0e-4
 #: Lateral step of the rail envelope grid (m).
 RAIL_STEP = 5.0e-5
+#: Arc-length step (m) at which a rail component's smooth representation is sampled before its
+#: envelope is taken on the :data:`RAIL_STEP` grid (:func:`smooth_component`).
+RAIL_SAMPLE_STEP = 2.5e-5
 
 
 def _wheel_defaults(wheel: Profile) -> tuple[float, float]:
@@ -288,13 +291,22 @@ class PreparedRail:
 
 
 def prepare_wheel(wheel: Profile, side: str, flange_back: float, r0: float, taping: float) -> PreparedWheel:
-    """Resample a wheel at :data:`WHEEL_STEP` and express it in wheelset body coordinates."""
+    """Resample a wheel at :data:`WHEEL_STEP` and express it in wheelset body coordinates.
+
+    The points are taken on the profile's smooth representation (:meth:`Profile.smooth_point_at`: the
+    splines between kinks through the points, those of the slopes and curvatures for an exact profile),
+    not on the chords between the file's points: a chord
+    0.6 mm long sags 2.3 um below the S1002 flange root (50 1/m), which made the gap function of a
+    flange contact deviate from its parabola by 0.5 um rms (against a virtual penetration of 17 um)
+    and the semi-Hertz patches jump by 20 % from one shift to the next
+    (``docs/decisions/semi-hertz-smooth-gap.md``).
+    """
     sgn = 1.0 if side == "left" else -1.0
     ang = wheel.slope_angle()
     kap = wheel.curvature()
     n = max(int(math.ceil(wheel.length / WHEEL_STEP)), 4)
     s_new = np.linspace(0.0, wheel.length, n + 1)
-    u, z = wheel.point_at(s_new)
+    u, z = wheel.smooth_point_at(s_new)
     a = np.interp(s_new, wheel.s, np.unwrap(ang))
     k = np.interp(s_new, wheel.s, kap)
     dzdu = np.tan(np.clip(a, -1.5607, 1.5607))
@@ -312,8 +324,28 @@ def prepare_wheel(wheel: Profile, side: str, flange_back: float, r0: float, tapi
     return PreparedWheel(u, z, Y, r, drdY, k, u_flank, a_flank)
 
 
+def smooth_component(p0: Profile, cant: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A rail component's smooth representation, canted, as a dense polyline for its envelope.
+
+    The uncanted profile ``p0``'s spline (:meth:`Profile.smooth_polyline`, every
+    :data:`RAIL_SAMPLE_STEP` of arc length and at every file point) rotated by ``cant`` (rad) about
+    the profile origin, as :meth:`Profile.rotate`. Returns ``(y, z, s)``: coordinates in the side's
+    canted profile frame and the arc length on ``p0`` (m).
+    """
+    s, y, z = p0.smooth_polyline(RAIL_SAMPLE_STEP)
+    if cant:
+        c, sn = math.cos(cant), math.sin(cant)
+        y, z = c * y - sn * z, sn * y + c * z
+    return np.ascontiguousarray(y), np.ascontiguousarray(z), np.ascontiguousarray(s)
+
+
 def prepare_rail(section: TrackSection, side: str) -> PreparedRail:
-    """Upper envelope of the canted rail components of one side on a uniform ``u`` grid."""
+    """Upper envelope of the canted rail components of one side on a uniform ``u`` grid.
+
+    Taken from each component's smooth representation (:func:`smooth_component`), so that the rail
+    surface between the grid nodes carries no chord sag of the file's points (see
+    :func:`prepare_wheel`).
+    """
     from turnout_wear.contact.geometry.kernels import rail_envelope
 
     comps = section.canted(side)
@@ -328,9 +360,8 @@ def prepare_rail(section: TrackSection, side: str) -> PreparedRail:
     alpha = np.zeros(n)
     kappa = np.zeros(n)
     cants = np.array([section.component_cant(p) for p in raw])
-    for k, (p, p0) in enumerate(zip(comps, raw)):
-        zk, sk = rail_envelope(np.ascontiguousarray(p.y), np.ascontiguousarray(p.z),
-                               np.ascontiguousarray(p0.s), grid)
+    for k, p0 in enumerate(raw):
+        zk, sk = rail_envelope(*smooth_component(p0, float(cants[k])), grid)
         better = np.isfinite(zk) & (~np.isfinite(z) | (zk > z))
         if not np.any(better):
             continue
