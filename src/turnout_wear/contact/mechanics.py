@@ -65,7 +65,7 @@ def normal_patch(model, cp: ContactPoint, N: float, E: float = E_STEEL, nu: floa
     except (ValueError, ConvergenceError):
         safe = replace(cp, curv_wheel_lat=max(cp.B, B_MIN) * 2.0 - cp.curv_rail_lat,
                        curv_wheel_roll=max(cp.A, B_MIN) * 2.0 - cp.curv_rail_roll)
-        return NORMAL_MODELS.get("hertz")().solve(safe, N, E, nu, ns=ns, nx=nx), True
+        return NORMAL_MODELS.build("hertz").solve(safe, N, E, nu, ns=ns, nx=nx), True
 
 
 def solve_point(cp: ContactPoint, N: float, xi: float, eta: float, phi: float, mu: float, normal_model,
@@ -90,8 +90,8 @@ def solve_points(points, N: float, *, xi: float, eta: float, phi: float, mu: flo
     if not points:
         raise ValueError("no contact point: the wheel does not touch the rail")
     loads = split_load(points, N, E, nu)
-    nmodel = NORMAL_MODELS.get(normal)(**(normal_params or {}))
-    tmodel = TANGENTIAL_MODELS.get(tangential)(**(tangential_params or {}))
+    nmodel = NORMAL_MODELS.build(normal, normal_params)
+    tmodel = TANGENTIAL_MODELS.build(tangential, tangential_params)
     out = []
     for cp, Ni in zip(points, loads):
         if Ni <= 0.0:

@@ -39,10 +39,18 @@ from turnout_wear.contact.tangential.scalar_laws import polach_nb
 from turnout_wear.conventions import E_STEEL, NU_STEEL
 from turnout_wear.registry import Registry
 
-#: Fast creep laws of the dynamics, chosen by name (``dynamics.creep_law``). Each is a frozen class with
-#: ``name``, ``references`` and ``code``, the branch of :func:`creep_forces` the compiled kernel takes
-#: (an implementation detail: the kernel cannot call Python objects).
-DYNAMICS_CREEP_LAWS = Registry("creep law of the dynamics", field="dynamics.creep_law")
+#: Fast creep laws of the dynamics, chosen by name (``dynamics.creep_law``; the contract:
+#: :mod:`turnout_wear.registry`). Each is a frozen class with ``name``, ``references`` and ``code``, the
+#: branch of :func:`creep_forces` the compiled kernel takes (an implementation detail: the kernel cannot
+#: call Python objects). The registry is the one place a name becomes a code, and the codes are distinct.
+#: All laws live in this module: a new one needs its branch in :func:`creep_forces` too.
+DYNAMICS_CREEP_LAWS = Registry(
+    "creep law of the dynamics",
+    field="dynamics.creep_law",
+    requires=("code",),
+    unique=("code",),
+    sources=("turnout_wear.dynamics.contact_law",),
+)
 
 
 @DYNAMICS_CREEP_LAWS.register("kalker_linear")
@@ -86,6 +94,10 @@ class PolachLaw:
         "Polach O. (2005) Creep forces in simulations of traction vehicles running on adhesion limit. Wear "
         "258, 992-1000.",
     )
+
+# the kernel's branches, from the registered laws (numba freezes these globals as constants)
+_CODE_SHE = ShenHedrickElkinsLaw.code
+_CODE_POLACH = PolachLaw.code
 
 _LOG_RHO = np.linspace(math.log(1e-3), math.log(1e3), 241)
 _LOG_G = np.linspace(math.log(0.05), math.log(20.0), 121)
@@ -175,19 +187,21 @@ def kalker_interp(tab, a, b):  # pragma: no cover - compiled
 def creep_forces(law, tab, G, mu, N, a, b, xi, eta, phi, nu=NU_STEEL, V=0.0):  # pragma: no cover - compiled
     """Creep forces ``(Fx, Fy)`` on the wheel in the contact-local frame (N).
 
-    ``law`` 0: Kalker linear; 1: Kalker linear + Shen-Hedrick-Elkins saturation; 2: Polach (see module
-    docstring; ``nu`` Poisson's ratio and ``V`` rolling speed are used by Polach only).
+    ``law`` is the ``code`` of a law of :data:`DYNAMICS_CREEP_LAWS`: :class:`KalkerLinearLaw` (0),
+    :class:`ShenHedrickElkinsLaw` (1: Kalker linear + Shen-Hedrick-Elkins saturation) or
+    :class:`PolachLaw` (2; see module docstring; ``nu`` Poisson's ratio and ``V`` rolling speed are used
+    by Polach only).
     """
     if N <= 0.0:
         return 0.0, 0.0
-    if law == 2:
+    if law == _CODE_POLACH:
         Fx, Fy, _ = polach_nb(a, b, G, nu, N, mu, xi, eta, phi, V, 1.0, 1.0, 1.0, 0.0)
         return Fx, Fy
     c11, c22, c23 = kalker_interp(tab, a, b)
     ab = a * b
     Fx = -G * ab * c11 * xi
     Fy = -G * ab * c22 * eta - G * ab * math.sqrt(ab) * c23 * phi
-    if law == 1:
+    if law == _CODE_SHE:
         F = math.sqrt(Fx * Fx + Fy * Fy)
         lim = mu * N
         if F > 1e-12 * lim:

@@ -13,7 +13,6 @@ Unknown keys, wrong types, impossible values and misspelt model names raise
 from __future__ import annotations
 
 import copy
-import dataclasses
 import difflib
 import math
 import tomllib
@@ -638,19 +637,10 @@ def _check_model_params(field: str, values: dict, model_key: str, registry: str,
         return
     msec, _, mkey = model_key.partition(".")
     name = values[msec][mkey]
-    cls = _registry(registry).get(name)
-    valid = [f.name for f in dataclasses.fields(cls) if f.name != "name"] if dataclasses.is_dataclass(cls) else []
-    for k in params:
-        if k not in valid:
-            close = difflib.get_close_matches(k, valid, n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ScenarioError(f"{field}.{k}", f"{name!r} has no parameter {k!r}{hint} (valid: {', '.join(valid) or 'none'})",
-                                path)
     try:
-        cls(**params)
-    except ScenarioError as exc:  # a model that names its parameter
-        key = f"{field}.{exc.field}" if exc.field in params else field
-        raise ScenarioError(key, f"{name!r}: {exc.message}", path) from None
+        _registry(registry).build(name, params, field=field)
+    except ScenarioError as exc:  # unknown parameter, wrong type, or a value the model rejects
+        raise ScenarioError(exc.field, exc.message, path) from None
     except Exception as exc:  # noqa: BLE001 - a model that cannot be built with these values rejects them
         raise ScenarioError(field, f"{name!r}: {exc}", path) from None
 
@@ -658,8 +648,7 @@ def _check_model_params(field: str, values: dict, model_key: str, registry: str,
 def build_model(scenario: Scenario, model_key: str, params_key: str):
     """The model named by ``scenario[model_key]`` built with the parameter table ``scenario[params_key]``."""
     section, _, key = model_key.partition(".")
-    cls = _registry(SCHEMA[section][key].registry).get(scenario[model_key])
-    return cls(**scenario[params_key])
+    return _registry(SCHEMA[section][key].registry).build(scenario[model_key], scenario[params_key], field=params_key)
 
 
 def parse_scenario(text: str, path: str | None = None) -> Scenario:

@@ -1,6 +1,7 @@
 """Registry, dispatcher and the shared kernels of the smoothing methods.
 
-Every smoother is a frozen dataclass registered in :data:`SMOOTHERS`; its fields are its parameters
+Every smoother is a frozen dataclass registered in :data:`SMOOTHERS` (the contract:
+:mod:`turnout_wear.registry`); its fields are its parameters
 (in samples of the equidistant grid unless named otherwise) and ``apply(values, dx)`` returns a new
 array. :func:`smooth` is the one entry point: ``smooth(values, dx, method="gaussian", sigma=2.0)``.
 
@@ -12,7 +13,6 @@ price is that the very end sample is returned unsmoothed.
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -20,8 +20,15 @@ from numba import njit
 
 from turnout_wear.registry import Registry
 
-#: The smoothing methods, chosen by name (scenario key ``smoothing.method``).
-SMOOTHERS = Registry("smoothing method", field="smoothing.method")
+#: The smoothing methods, chosen by name (scenario key ``smoothing.method``): every public module of
+#: this package.
+SMOOTHERS = Registry(
+    "smoothing method",
+    field="smoothing.method",
+    params_field="smoothing.params",
+    requires=("apply",),
+    sources=("turnout_wear.smoothing",),
+)
 
 
 def check_values(values: Any, dx: float) -> np.ndarray:
@@ -65,21 +72,17 @@ def smooth(values: Any, dx: float, method: str = "adaptive_turnout", **params: A
     Raises
     ------
     ScenarioError
-        Unknown method.
+        Unknown method, unknown or bad parameter (named in the message).
     ValueError
-        Bad values, dx or parameter (named in the message).
+        Bad values or dx (named in the message).
     """
     return make_smoother(method, **params).apply(values, dx)
 
 
 def make_smoother(method: str, **params: Any):
-    """Instantiate the smoother ``method`` with ``params``, with clear errors for unknown parameters."""
-    cls = SMOOTHERS.get(method)
-    valid = [f.name for f in dataclasses.fields(cls)]
-    unknown = sorted(set(params) - set(valid))
-    if unknown:
-        raise ValueError(f"smoothing method {method!r}: unknown parameter(s) {unknown} (valid: {valid})")
-    return cls(**params)
+    """Instantiate the smoother ``method`` with ``params`` (:meth:`~turnout_wear.registry.Registry.build`:
+    an unknown parameter is named, with the valid ones)."""
+    return SMOOTHERS.build(method, params)
 
 
 def odd_window(n: Any, name: str) -> int:

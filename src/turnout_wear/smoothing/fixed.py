@@ -43,7 +43,11 @@ class NoSmoothing:
     """Return a copy of the data."""
 
     name: ClassVar[str] = "none"
-    references: ClassVar[tuple[str, ...]] = ()
+    #: what it stands in for: the raw wear distribution, whose noise the paper's smoothing removes
+    references: ClassVar[tuple[str, ...]] = (
+        "The reproduced paper (turnout-wear-paper.txt), section 'Smoothing methods for turnout rail wear' "
+        "(the unsmoothed, jagged wear distribution that the smoothing methods are compared against).",
+    )
 
     def apply(self, values, dx: float) -> np.ndarray:
         """A copy of ``values``."""

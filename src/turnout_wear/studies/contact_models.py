@@ -100,7 +100,7 @@ def normal_table(setup: CompareSetup, ws, ts, sec) -> list[dict]:
             continue
         loads = split_load(pts, setup.N, setup.E, setup.nu)
         for name, (mname, params) in NORMALS.items():
-            model = NORMAL_MODELS.get(mname)(**params)
+            model = NORMAL_MODELS.build(mname, params)
             # one untimed call first, so that the time excludes loading the compiled (numba) kernels
             _ = [model.solve(cp, float(n), setup.E, setup.nu) for cp, n in zip(pts, loads) if n > 0]
             t0 = time.perf_counter()
@@ -125,8 +125,8 @@ def creep_curves(setup: CompareSetup, ws, ts, sec) -> list[dict]:
             continue
         loads = split_load(pts, setup.N, setup.E, setup.nu)
         for label, (nname, tname) in TANGENTIALS.items():
-            nmodel = NORMAL_MODELS.get(nname)()
-            tmodel = TANGENTIAL_MODELS.get(tname)()
+            nmodel = NORMAL_MODELS.build(nname)
+            tmodel = TANGENTIAL_MODELS.build(tname)
             _ = [tmodel.solve(nmodel.solve(cp, float(n), setup.E, setup.nu), 1e-3, 1e-3, 0.1, setup.mu,
                               E=setup.E, nu=setup.nu) for cp, n in zip(pts, loads) if n > 0]  # untimed warm-up
             for kind, values in (("long", setup.creepages), ("lat", setup.creepages), ("spin", setup.spins)):

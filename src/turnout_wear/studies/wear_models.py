@@ -453,8 +453,8 @@ def compute_table2(case: PaperCase | None = None, turnout=None) -> Table2:
     else:
         xi, eta, phi = check_creepages(case.creepages)
         creep = Creepages(xi, eta, phi, "given")
-    nmodel = NORMAL_MODELS.get(case.normal)()
-    tmodel = TANGENTIAL_MODELS.get(case.tangential)()
+    nmodel = NORMAL_MODELS.build(case.normal)
+    tmodel = TANGENTIAL_MODELS.build(case.tangential)
     patch, _ = normal_patch(nmodel, cp.point, case.N)
     sol = solve_point(cp.point, case.N, creep.xi, creep.eta, creep.phi, case.mu, nmodel, tmodel, V=case.speed,
                       patch=patch)

@@ -3,6 +3,9 @@
 Models (chosen by name, :data:`WEAR_MODELS`): ``archard`` (Jendel's wear map), ``wear_index`` (USFD
 T-gamma function), ``wear_work``, ``zobory`` and ``none``. Wear occurs only in the sliding cells of a
 patch (:func:`sliding_mask`).
+
+Every public module of this package is imported here (:meth:`~turnout_wear.registry.Registry.discover`):
+a new model is one new module whose class registers itself.
 """
 
 from turnout_wear.wear.base import (
@@ -25,6 +28,8 @@ from turnout_wear.wear.mapping import (
     wear_depth_on_profile,
 )
 from turnout_wear.wear.models import Archard, NoWear, WearIndex, WearWork, Zobory, make_wear_model
+
+WEAR_MODELS.discover()
 
 __all__ = [
     "WEAR_MODELS",

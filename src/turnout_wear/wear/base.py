@@ -33,8 +33,16 @@ from turnout_wear.conventions import (
 )
 from turnout_wear.registry import Registry
 
-#: The wear models, chosen by name (scenario key ``wear.model``).
-WEAR_MODELS = Registry("wear model", field="wear.model")
+#: The wear models, chosen by name (scenario key ``wear.model``; the contract:
+#: :mod:`turnout_wear.registry`): every public module of this package. A model's
+#: ``depth_increment(cells, material)`` gives the depth (m) per sliding cell crossed.
+WEAR_MODELS = Registry(
+    "wear model",
+    field="wear.model",
+    params_field="wear.coefficients",
+    requires=("depth_increment",),
+    sources=("turnout_wear.wear",),
+)
 
 
 @dataclass(frozen=True)

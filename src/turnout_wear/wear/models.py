@@ -12,7 +12,6 @@ Unit conversions used below: 1 ug/(m mm^2) = 1e-9 kg / (1 m * 1e-6 m^2) = 1e-3 k
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -32,7 +31,11 @@ class NoWear:
     """Switch wear off: zero depth everywhere."""
 
     name: ClassVar[str] = "none"
-    references: ClassVar[tuple[str, ...]] = ()
+    #: what it stands in for: the wear step of the paper's simulation loop, here left out
+    references: ClassVar[tuple[str, ...]] = (
+        "The reproduced paper (turnout-wear-paper.txt), section 'Simulation program for turnout rail wear' "
+        "(the wear step of the loop; 'none' leaves it out, e.g. to study the contact alone).",
+    )
 
     def depth_increment(self, cells: CellState, material: Material) -> np.ndarray:
         """Zero depth (m), shape of the patch."""
@@ -303,13 +306,7 @@ def make_wear_model(name: str, **params: Any):
     Raises
     ------
     ScenarioError
-        Unknown model name (with a "did you mean").
-    ValueError
-        Unknown or invalid coefficient, naming it and listing the valid ones.
+        Unknown model name (with a "did you mean"); unknown coefficient (naming it and listing the valid
+        ones) or an invalid value (:meth:`~turnout_wear.registry.Registry.build`).
     """
-    cls = WEAR_MODELS.get(name)
-    valid = [f.name for f in dataclasses.fields(cls)]
-    unknown = sorted(set(params) - set(valid))
-    if unknown:
-        raise ValueError(f"wear model {name!r}: unknown coefficient(s) {unknown} (valid: {valid})")
-    return cls(**params)
+    return WEAR_MODELS.build(name, params)

@@ -132,7 +132,7 @@ def test_zero_creepage_gives_zero_wear(name, make_patch):
 @given(
     seed=st.integers(0, 2**31 - 1),
     V=st.floats(1.0, 100.0),
-    name=st.sampled_from(["archard", "wear_index", "wear_work", "zobory"]),
+    name=st.sampled_from(WEAR_MODELS.names()),
 )
 def test_wear_is_nonnegative_and_zero_in_stick_cells(seed, V, name, make_patch):
     """Contract over random patches: wear >= 0 everywhere, exactly 0 in every sticking cell."""
@@ -164,7 +164,7 @@ def test_unknown_model_and_unknown_coefficient_are_typed_errors():
 def test_coefficients_overridable_and_cited():
     m = make_wear_model("archard", k2=1e-4)
     assert m.k2 == 1e-4
-    for name in ("archard", "wear_index", "wear_work", "zobory"):
+    for name in WEAR_MODELS:
         assert len(WEAR_MODELS.get(name).references) >= 1
 
 

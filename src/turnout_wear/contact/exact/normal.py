@@ -43,6 +43,7 @@ from typing import ClassVar
 import numpy as np
 
 from turnout_wear.contact.exact.solver import Grid, NormalSolution, solve_normal
+from turnout_wear.contact.normal.base import NORMAL_MODELS
 from turnout_wear.contact.normal.semi_hertz import _gap_of as semi_hertz_gap
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
 from turnout_wear.conventions import E_STEEL, NU_STEEL
@@ -170,6 +171,7 @@ def equivalent_ellipse(patch_p: np.ndarray, x: np.ndarray, y: np.ndarray, dA: fl
     return a, b
 
 
+@NORMAL_MODELS.register("kalker_exact")
 @dataclass(frozen=True)
 class KalkerExactNormal:
     """Kalker's exact normal contact (NORM) of two half-spaces on a grid (see the module docstring).
@@ -190,7 +192,7 @@ class KalkerExactNormal:
 
     scale: float = 1.1
     tol: float = 1e-9
-    name: str = "kalker_exact"
+    name: ClassVar[str] = "kalker_exact"
     references: ClassVar[tuple[str, ...]] = (
         "Kalker J.J. (1990) Three-Dimensional Elastic Bodies in Rolling Contact. Kluwer, Dordrecht, Ch. 5 "
         "(NORM).",

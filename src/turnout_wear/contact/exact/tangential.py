@@ -197,7 +197,7 @@ class KalkerExact:
     spin_offset: float = SPIN_OFFSET_CONTACT
     tol: float = 1e-8
     max_iter: int = 400
-    name: str = "kalker_exact"
+    name: ClassVar[str] = "kalker_exact"
     references: ClassVar[tuple[str, ...]] = (
         "Kalker J.J. (1990) Three-Dimensional Elastic Bodies in Rolling Contact. Kluwer, Dordrecht, Ch. 5 "
         "(TANG, steady rolling).",
@@ -208,8 +208,8 @@ class KalkerExact:
         "Walker H.F., Ni P. (2011) Anderson acceleration for fixed-point iterations. SIAM J. Numer. Anal. "
         "49(4), 1715-1735.",
     )
-    saturates: bool = True
-    linear_limit: bool = True
+    saturates: ClassVar[bool] = True
+    linear_limit: ClassVar[bool] = True
 
     def __post_init__(self):
         if not math.isfinite(float(self.spin_offset)):

@@ -1,8 +1,10 @@
-"""Normal contact models chosen by name: ``hertz``, ``kik_piotrowski``, ``stripes``, ``kalker_exact``.
+"""The Hertz normal model (``hertz``) and the load split over several contact points.
 
-Each is a frozen dataclass with ``solve(cp: ContactPoint, N, E=..., nu=..., ns=..., nx=...) ->
-ContactPatch``. Several contact points of one wheel: distribute the wheel load with
-:func:`split_load` and solve each point with its share.
+The normal models (``hertz`` here, ``kik_piotrowski`` and ``stripes`` in :mod:`.semi_hertz`,
+``kalker_exact`` in :mod:`turnout_wear.contact.exact.normal`) are frozen dataclasses registered in
+:data:`~.base.NORMAL_MODELS`, each with ``solve(cp: ContactPoint, N, E=..., nu=..., ns=..., nx=...) ->
+ContactPatch``. Several contact points of one wheel: distribute the wheel load with :func:`split_load`
+and solve each point with its share.
 """
 
 from __future__ import annotations
@@ -15,16 +17,13 @@ from typing import ClassVar
 import numpy as np
 from scipy.optimize import brentq
 
-from turnout_wear.contact.exact.normal import KalkerExactNormal
+from turnout_wear.contact.normal.base import NORMAL_MODELS
 from turnout_wear.contact.normal.hertz import _check_material, _check_positive, elliptic_strip_patch, hertz
-from turnout_wear.contact.normal.semi_hertz import KikPiotrowski, Stripes
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
 from turnout_wear.conventions import E_STEEL, NU_STEEL
 from turnout_wear.errors import ConvergenceError
-from turnout_wear.registry import Registry
 
-#: Normal contact models, chosen by name.
-NORMAL_MODELS = Registry("normal model", field="contact.normal")
+__all__ = ["B_MIN", "NORMAL_MODELS", "HertzNormal", "split_load"]
 
 
 @NORMAL_MODELS.register("hertz")
@@ -33,7 +32,7 @@ class HertzNormal:
     """Hertz's ellipse from the curvature sums at the contact point (:func:`~.hertz.hertz`), discretised
     strip-wise (each strip spans its chord, ``ns`` strips, ``nx`` cells)."""
 
-    name: str = "hertz"
+    name: ClassVar[str] = "hertz"
     references: ClassVar[tuple[str, ...]] = (
         "Hertz H. (1882) Ueber die Beruehrung fester elastischer Koerper. J. reine angew. Math. 92, 156-171.",
         "Johnson K.L. (1985) Contact Mechanics. Cambridge University Press, ch. 4.",
@@ -52,11 +51,6 @@ def _with_rail(pt: ContactPatch, cp: ContactPoint) -> ContactPatch:
 
     return replace(pt, s_rail=cp.s_rail + pt.y, y_rail=cp.y_rail + pt.y * math.cos(cp.angle),
                    rail_index=cp.rail_index)
-
-
-NORMAL_MODELS.register("kik_piotrowski")(KikPiotrowski)
-NORMAL_MODELS.register("stripes")(Stripes)
-NORMAL_MODELS.register("kalker_exact")(KalkerExactNormal)
 
 
 #: Smallest curvature sum (1/m) used for the contact stiffness in :func:`split_load`.

@@ -64,6 +64,7 @@ from typing import ClassVar
 import numba
 import numpy as np
 
+from turnout_wear.contact.normal.base import NORMAL_MODELS
 from turnout_wear.contact.normal.hertz import _check_material, _check_positive, hertz, hertz_approx
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
 from turnout_wear.conventions import E_STEEL, NU_STEEL
@@ -295,6 +296,7 @@ class _SemiHertzBase:
         )
 
 
+@NORMAL_MODELS.register("kik_piotrowski")
 @dataclass(frozen=True)
 class KikPiotrowski(_SemiHertzBase):
     """Kik-Piotrowski semi-Hertz model (Piotrowski & Kik 2008); see the module docstring.
@@ -315,7 +317,7 @@ class KikPiotrowski(_SemiHertzBase):
     """
 
     epsilon: float | str = "hertz"
-    name: str = "kik_piotrowski"
+    name: ClassVar[str] = "kik_piotrowski"
     references: ClassVar[tuple[str, ...]] = (
         "Piotrowski J., Kik W. (2008) A simplified model of wheel/rail contact mechanics for non-Hertzian "
         "problems and its application in rail vehicle dynamic simulations. Veh. Syst. Dyn. 46(1-2), 27-48.",
@@ -350,11 +352,12 @@ def _local_curvature(gap: _Gap) -> np.ndarray:
     return np.maximum(B, B_FLOOR * gap.A)
 
 
+@NORMAL_MODELS.register("stripes")
 @dataclass(frozen=True)
 class Stripes(_SemiHertzBase):
     """STRIPES-type semi-Hertz model with local Hertz penetration factors (see the module docstring)."""
 
-    name: str = "stripes"
+    name: ClassVar[str] = "stripes"
     references: ClassVar[tuple[str, ...]] = (
         "Ayasse J.B., Chollet H. (2005) Determination of the wheel rail contact patch in semi-Hertzian "
         "conditions. Veh. Syst. Dyn. 43(3), 161-172 (STRIPES; simplified here, not a reimplementation).",

@@ -1,6 +1,7 @@
 """Common interface of the tangential contact models.
 
-Every model is a frozen dataclass registered in :data:`TANGENTIAL_MODELS`; an instance is called as
+Every model is a frozen dataclass registered in :data:`TANGENTIAL_MODELS` (the contract:
+:mod:`turnout_wear.registry`); an instance is called as
 ``model.solve(patch, xi, eta, phi, mu, E=..., nu=..., V=...)`` and returns a
 :class:`~turnout_wear.contact.patch.TangentialResult` with the forces on the wheel in the contact-local
 frame (:mod:`turnout_wear.conventions`): positive creepage gives negative force.
@@ -10,15 +11,24 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 from turnout_wear.contact.patch import ContactPatch, TangentialResult
 from turnout_wear.contact.tangential.kalker_coefficients import CreepCoefficients, kalker_coefficients
 from turnout_wear.conventions import E_STEEL, NU_STEEL, shear_modulus
 from turnout_wear.registry import Registry
 
-#: Tangential contact models, chosen by name (``fastsim``, ``kalker_linear``, ``polach``,
-#: ``shen_hedrick_elkins``, ``none``).
-TANGENTIAL_MODELS = Registry("tangential model", field="contact.tangential")
+#: Tangential contact models, chosen by name (``contact.tangential``): ``fastsim``, ``kalker_linear``,
+#: ``polach``, ``shen_hedrick_elkins``, ``none`` (every public module of this package) and
+#: ``kalker_exact`` (:mod:`turnout_wear.contact.exact.tangential`). ``saturates``: the resultant force
+#: is bounded by ``mu N``; ``linear_limit``: the forces tend to Kalker's linear theory at small creepage.
+TANGENTIAL_MODELS = Registry(
+    "tangential model",
+    field="contact.tangential",
+    params_field="contact.tangential_params",
+    requires=("solve", "saturates", "linear_limit"),
+    sources=("turnout_wear.contact.tangential", "turnout_wear.contact.exact.tangential"),
+)
 
 #: Default rolling speed (m/s) where a model needs one (velocity-dependent friction).
 V_DEFAULT = 1.0
@@ -122,7 +132,7 @@ def solve_tangential(
     **params,
 ) -> TangentialResult:
     """Build the model registered under ``name`` with ``params`` and solve one contact."""
-    model = TANGENTIAL_MODELS.get(name)(**params)
+    model = TANGENTIAL_MODELS.build(name, params)
     return model.solve(patch, xi, eta, phi, mu, E=E, nu=nu, V=V)
 
 
@@ -131,11 +141,14 @@ def solve_tangential(
 class NoTangential:
     """Frictionless contact: no creep force (switches tangential contact off)."""
 
-    name: str = "none"
-    #: no model, nothing to cite
-    references = ()
-    saturates: bool = True
-    linear_limit: bool = False
+    name: ClassVar[str] = "none"
+    #: what it stands in for: the frictionless contact of Hertz's theory
+    references: ClassVar[tuple[str, ...]] = (
+        "Johnson K.L. (1985) Contact Mechanics. Cambridge University Press, ch. 4 (frictionless contact of "
+        "elastic solids: no tangential traction).",
+    )
+    saturates: ClassVar[bool] = True
+    linear_limit: ClassVar[bool] = False
 
     def solve(self, patch, xi, eta, phi, mu, E=E_STEEL, nu=NU_STEEL, V=V_DEFAULT) -> TangentialResult:
         """Validate the inputs and return zero forces."""

@@ -316,13 +316,13 @@ class Fastsim:
     bound: str = "parabolic"
     flexibility: str = "single"
     scheme: str = "midpoint"
-    name: str = "fastsim"
+    name: ClassVar[str] = "fastsim"
     references: ClassVar[tuple[str, ...]] = (
         "Kalker J.J. (1982) A fast algorithm for the simplified theory of rolling contact. Veh. Syst. Dyn. "
         "11(1), 1-13.",
     )
-    saturates: bool = True
-    linear_limit: bool = True
+    saturates: ClassVar[bool] = True
+    linear_limit: ClassVar[bool] = True
 
     def __post_init__(self):
         if self.bound not in _BOUNDS:

@@ -56,14 +56,14 @@ class KalkerLinear:
     not a saturating model (``saturates = False``).
     """
 
-    name: str = "kalker_linear"
+    name: ClassVar[str] = "kalker_linear"
     references: ClassVar[tuple[str, ...]] = (
         "Kalker J.J. (1967) On the rolling contact of two elastic bodies in the presence of dry friction. "
         "PhD thesis, TH Delft.",
         "Kalker J.J. (1990) Three-Dimensional Elastic Bodies in Rolling Contact. Kluwer, Sec. 2.2.",
     )
-    saturates: bool = False
-    linear_limit: bool = True
+    saturates: ClassVar[bool] = False
+    linear_limit: ClassVar[bool] = True
 
     def solve(self, patch: ContactPatch, xi: float, eta: float, phi: float, mu: float, E: float = E_STEEL,
               nu: float = NU_STEEL, V: float = V_DEFAULT) -> TangentialResult:
@@ -99,13 +99,13 @@ class ShenHedrickElkins:
     all scaled by the same factor (a simplification: the spin moment has no separate saturation).
     """
 
-    name: str = "shen_hedrick_elkins"
+    name: ClassVar[str] = "shen_hedrick_elkins"
     references: ClassVar[tuple[str, ...]] = (
         "Shen Z.Y., Hedrick J.K., Elkins J.A. (1983) A comparison of alternative creep force models for rail "
         "vehicle dynamic analysis. Proc. 8th IAVSD Symposium, 591-605.",
     )
-    saturates: bool = True
-    linear_limit: bool = True
+    saturates: ClassVar[bool] = True
+    linear_limit: ClassVar[bool] = True
 
     def solve(self, patch: ContactPatch, xi: float, eta: float, phi: float, mu: float, E: float = E_STEEL,
               nu: float = NU_STEEL, V: float = V_DEFAULT) -> TangentialResult:
@@ -154,14 +154,14 @@ class Polach:
     kS: float = 1.0
     A: float = 1.0
     B: float = 0.0
-    name: str = "polach"
+    name: ClassVar[str] = "polach"
     references: ClassVar[tuple[str, ...]] = (
         "Polach O. (1999) A fast wheel-rail forces calculation computer code. Veh. Syst. Dyn. 33 Suppl., 728-739.",
         "Polach O. (2005) Creep forces in simulations of traction vehicles running on adhesion limit. Wear 258, "
         "992-1000.",
     )
-    saturates: bool = True
-    linear_limit: bool = True
+    saturates: ClassVar[bool] = True
+    linear_limit: ClassVar[bool] = True
 
     def __post_init__(self):
         for nm in ("kA", "kS"):
