@@ -57,7 +57,7 @@ def test_run_directory_is_complete(run_dir):
     json.loads((run_dir / "summary.json").read_text(), parse_constant=refuse)
     # the literature of every model family the run used
     refs = s["references"]
-    assert set(refs) == {"normal", "tangential", "wear", "smoothing"}
+    assert set(refs) == {"normal", "tangential", "wear", "smoothing", "passage"}
     assert all(len(v) >= 1 for v in refs.values())
 
 

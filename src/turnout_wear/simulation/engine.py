@@ -27,6 +27,7 @@ import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 
@@ -180,14 +181,12 @@ class Models:
         )
 
     def references(self) -> dict:
-        """Literature references of every model of the run, by family (``summary.json``)."""
+        """Literature references of the contact, wear and smoothing models, by family (``summary.json``);
+        every registered model has at least one (:mod:`turnout_wear.registry`)."""
         from turnout_wear.smoothing import SMOOTHERS
 
-        out = {}
-        for key in ("normal", "tangential", "wear"):
-            refs = getattr(getattr(self, key), "references", ())
-            out[key] = list(refs) if not isinstance(refs, str) else [refs]
-        out["smoothing"] = list(getattr(SMOOTHERS.get(self.smoothing), "references", ()))
+        out = {key: list(getattr(self, key).references) for key in ("normal", "tangential", "wear")}
+        out["smoothing"] = SMOOTHERS.references(self.smoothing)
         return out
 
 
@@ -399,6 +398,16 @@ class WearEngine:
 class QuasiStaticPassage:
     """Screening passage model (see :mod:`turnout_wear.simulation.passage`)."""
 
+    name: ClassVar[str] = "quasi_static"
+    references: ClassVar[tuple[str, ...]] = (
+        "The reproduced paper (turnout-wear-paper.txt), section 'Train dynamic model' (traction force "
+        "balancing the running resistance of eq. (1)).",
+        "Kalker J.J. (1990) Three-Dimensional Elastic Bodies in Rolling Contact. Kluwer, Sec. 2.2 (the linear "
+        "creep coefficient C11 of the traction balance).",
+        "Abramowitz M., Stegun I.A. (1964) Handbook of Mathematical Functions. NBS, eq. 25.4.46 (Gauss-Hermite "
+        "quadrature, here in the probabilists' form, over the normal distribution of lateral positions).",
+    )
+
     def __init__(self, scenario: Scenario, train):
         self.sd = scenario["dynamics.lateral_spread_mm"] * 1e-3
         self.model = scenario["vehicle.model"]
@@ -531,6 +540,12 @@ class MultibodyPassage:
     last_seeds : list of int
         Synthesis seeds of the realisations of the last call (empty without a synthesised spectrum).
     """
+
+    name: ClassVar[str] = "multibody"
+    references: ClassVar[tuple[str, ...]] = (
+        "The reproduced paper (turnout-wear-paper.txt), section 'The train-turnout dynamic model' (the "
+        "vehicle-turnout coupled model of the CRH380A unit with traction and running resistance).",
+    )
 
     #: Irregularity grid: start before ``route_start`` (m), end past ``route_end`` (m), step (m).
     IRR_BEFORE_M = 150.0
@@ -757,7 +772,10 @@ class MultibodyPassage:
         return ct.stack_components(np.asarray(order, float), [tabs[x] for x in order])
 
 
-PASSAGE_MODELS = {"quasi_static": QuasiStaticPassage, "multibody": MultibodyPassage}
+#: The passage models by name (``dynamics.model``). Not a :class:`~turnout_wear.registry.Registry`: they
+#: are built from the whole scenario and the train, not from a parameter table; they carry ``name`` and
+#: ``references`` as the registered models do.
+PASSAGE_MODELS = {cls.name: cls for cls in (QuasiStaticPassage, MultibodyPassage)}
 
 
 # ------------------------------------------------------------------------------------------ setup
@@ -836,15 +854,17 @@ def build_run(scenario: Scenario, workers: int = 1) -> RunSetup:
 
 
 def run_references(scenario: Scenario, models: Models) -> dict:
-    """Literature of every model of the run, by family: contact, wear and smoothing models, and for
-    multibody passages the creep law of the dynamics and the irregularity spectrum."""
+    """Literature of every model of the run, by family: contact, wear and smoothing models, the passage
+    model, and for multibody passages the creep law of the dynamics and the irregularity spectrum (a
+    quasi-static passage runs no dynamics)."""
     from turnout_wear.dynamics.contact_law import DYNAMICS_CREEP_LAWS
     from turnout_wear.dynamics.irregularity import REFERENCES as IRREGULARITY_REFERENCES
     from turnout_wear.dynamics.irregularity import SPECTRA
 
     refs = models.references()
+    refs["passage"] = list(PASSAGE_MODELS[scenario["dynamics.model"]].references)
     if scenario["dynamics.model"] == "multibody":
-        refs["dynamics_creep_law"] = list(DYNAMICS_CREEP_LAWS.get(scenario["dynamics.creep_law"]).references)
+        refs["dynamics_creep_law"] = DYNAMICS_CREEP_LAWS.references(scenario["dynamics.creep_law"])
         if scenario["dynamics.irregularity"] in SPECTRA:
             refs["irregularity"] = list(IRREGULARITY_REFERENCES)
     return refs
