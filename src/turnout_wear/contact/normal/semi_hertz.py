@@ -127,6 +127,7 @@ from typing import ClassVar
 import numba
 import numpy as np
 
+from turnout_wear.contact.normal.base import NORMAL_MODELS
 from turnout_wear.contact.normal.hertz import _check_material, _check_positive, hertz, hertz_approx
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
 from turnout_wear.conventions import E_STEEL, NU_STEEL
@@ -832,6 +833,7 @@ class _SemiHertzBase:
         )
 
 
+@NORMAL_MODELS.register("kik_piotrowski")
 @dataclass(frozen=True)
 class KikPiotrowski(_SemiHertzBase):
     """Kik-Piotrowski semi-Hertz model (Piotrowski & Kik 2008); see the module docstring.
@@ -845,8 +847,6 @@ class KikPiotrowski(_SemiHertzBase):
         for the curvature sums at the reference point, so that the patch is Hertz's ellipse on constant
         curvatures (our correction; see the module docstring); they set the strip-length factor
         ``q = eps_x / (eps_y A)`` and, with ``extent="virtual"``, the virtual penetration.
-    name : str
-        Model name recorded in the patch.
     extent : {"elastic", "virtual"} or None
         Patch-extent rule (module docstring). ``None`` (default): ``"elastic"`` for
         ``epsilon="hertz"``, ``"virtual"`` for a numeric ``epsilon``. ``"virtual"`` with
@@ -861,8 +861,8 @@ class KikPiotrowski(_SemiHertzBase):
     """
 
     epsilon: float | str = "hertz"
-    name: str = "kik_piotrowski"
     extent: str | None = None
+    name: ClassVar[str] = "kik_piotrowski"
     references: ClassVar[tuple[str, ...]] = (
         "Piotrowski J., Kik W. (2008) A simplified model of wheel/rail contact mechanics for non-Hertzian "
         "problems and its application in rail vehicle dynamic simulations. Veh. Syst. Dyn. 46(1-2), 27-48.",
@@ -928,14 +928,13 @@ def _local_curvature(gap: _Gap) -> np.ndarray:
     return np.maximum(B, B_FLOOR * gap.A)
 
 
+@NORMAL_MODELS.register("stripes")
 @dataclass(frozen=True)
 class Stripes(_SemiHertzBase):
     """STRIPES-type semi-Hertz model with local Hertz penetration factors (see the module docstring).
 
     Parameters
     ----------
-    name : str
-        Model name recorded in the patch.
     extent : {"elastic", "virtual"}
         Patch-extent rule (module docstring). ``"elastic"`` (default): edges where neither the contact
         condition nor the point's virtual penetration still puts them in contact, strip lengths
@@ -948,8 +947,8 @@ class Stripes(_SemiHertzBase):
         If ``extent`` is not one of the rules.
     """
 
-    name: str = "stripes"
     extent: str = "elastic"
+    name: ClassVar[str] = "stripes"
     references: ClassVar[tuple[str, ...]] = (
         "Ayasse J.B., Chollet H. (2005) Determination of the wheel rail contact patch in semi-Hertzian "
         "conditions. Veh. Syst. Dyn. 43(3), 161-172 (STRIPES; simplified here, not a reimplementation).",
