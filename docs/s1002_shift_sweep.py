@@ -4,6 +4,7 @@ Run::
 
     /work/venv/bin/python docs/s1002_shift_sweep.py                 # 0-10 mm in 0.5 mm, Markdown table
     /work/venv/bin/python docs/s1002_shift_sweep.py --fine          # + neighbour jumps, 8.5-10 mm in 0.05 mm
+    /work/venv/bin/python docs/s1002_shift_sweep.py --forces        # + creep forces against kalker_exact
 
 The benchmark profiles of CONTACT's Manchester examples (``MBench_S1002_v3.prw``, ``MBench_UIC60_v3.prr``,
 built in as ``S1002`` and ``UIC60``), gauge 1435 mm, flange-back distance 1360 mm, roll solved, the
@@ -124,14 +125,73 @@ def jumps(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+#: Creepages of the force table: xi, eta (-) and the geometric spin ``sin(delta) / R0`` (rad/m) of a
+#: yaw-free wheelset of rolling radius ``R0``; friction coefficient.
+XI, ETA, R0, MU = 1.0e-3, 1.0e-3, 0.46, 0.3
+
+#: label -> (normal model, tangential model, its parameters) of the force table. FASTSIM's default is
+#: Kalker's (1982) single weighted flexibility, which for combined creepages is larger than either
+#: ``L1`` or ``L2`` (``(|xi| L1 + |eta| L2) / sqrt(xi^2 + eta^2)``, up to sqrt(2) times), so its forces
+#: fall below the exact ones there; ``flexibility="three"`` keeps ``L1, L2, L3`` apart.
+FORCE_COLUMNS = {
+    "Hertz + FASTSIM": ("hertz", "fastsim", {}),
+    "KP + FASTSIM": ("kik_piotrowski", "fastsim", {}),
+    "KP + FASTSIM (three L)": ("kik_piotrowski", "fastsim", {"flexibility": "three"}),
+    "exact": ("kalker_exact", "kalker_exact", {}),
+}
+
+
+def forces(shifts_mm) -> list[dict]:
+    """Rows ``{shift_mm, angle_deg, <label>: (area_mm2, pmax_MPa, Fx/muN, Fy/muN)}``: the right wheel's
+    patches (current geometry) and their creep forces under :data:`XI`, :data:`ETA` and the geometric
+    spin of each contact point, summed over the points."""
+    from turnout_wear.contact.tangential import TANGENTIAL_MODELS
+
+    rows = []
+    for s, pts in zip(shifts_mm, points(shifts_mm, "after")):
+        main = max(pts, key=lambda t: t[1])[0]
+        row = {"shift_mm": float(s), "angle_deg": math.degrees(main.angle)}
+        for label, (nname, tname, tparams) in FORCE_COLUMNS.items():
+            nm, tm = NORMAL_MODELS.get(nname)(), TANGENTIAL_MODELS.get(tname)(**tparams)
+            area = pmax = fx = fy = 0.0
+            for cp, n in pts:
+                patch, _ = normal_patch(nm, cp, n)
+                res = tm.solve(patch, XI, ETA, math.sin(cp.angle) / R0, MU)
+                area += patch.area
+                pmax = max(pmax, patch.pmax)
+                fx += res.Fx
+                fy += res.Fy
+            row[label] = (area * 1e6, pmax / 1e6, fx / (MU * N_WHEEL), fy / (MU * N_WHEEL))
+        rows.append(row)
+    return rows
+
+
+def force_markdown(rows: list[dict]) -> str:
+    head = "| shift (mm) | angle (deg) | " + " | ".join(
+        f"{c} area / pmax / Fx / Fy" for c in FORCE_COLUMNS) + " |"
+    lines = [head, "|" + "---:|" * (2 + len(FORCE_COLUMNS))]
+    for r in rows:
+        cells = " | ".join(f"{r[c][0]:.1f} / {r[c][1]:.0f} / {r[c][2]:+.3f} / {r[c][3]:+.3f}"
+                           for c in FORCE_COLUMNS)
+        lines.append(f"| {r['shift_mm']:.2f} | {r['angle_deg']:.1f} | {cells} |")
+    return "\n".join(lines)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--start", type=float, default=0.0, help="first shift (mm)")
     ap.add_argument("--stop", type=float, default=10.0, help="last shift (mm)")
     ap.add_argument("--step", type=float, default=0.5, help="shift step (mm)")
     ap.add_argument("--fine", action="store_true", help="also the flange range 8.5-10 mm in 0.05 mm steps")
+    ap.add_argument("--forces", action="store_true",
+                    help="only the creep-force table against kalker_exact (xi = eta = 1e-3, geometric spin)")
     args = ap.parse_args()
     shifts = np.round(np.arange(args.start, args.stop + 0.5 * args.step, args.step), 6)
+    if args.forces:
+        print(f"S1002 / UIC60 (1:40), {N_WHEEL / 1e3:.0f} kN on the right wheel, xi = {XI:g}, eta = {ETA:g}, "
+              f"phi = sin(delta) / {R0} m, mu = {MU}; area (mm^2) / pmax (MPa) / Fx / Fy (in mu N)\n")
+        print(force_markdown(forces(shifts)))
+        return
     print(f"S1002 / UIC60 (1:40), {N_WHEEL / 1e3:.0f} kN on the right wheel; area (mm^2) / pmax (MPa)\n")
     print(markdown(sweep(shifts)))
     if args.fine:
