@@ -4,7 +4,14 @@ Run: /work/venv/bin/python benchmarks/bench_fastsim.py
 Prints time per call of (1) the numba kernel with preallocated arrays, (2) the public
 ``Fastsim().solve`` (validation, flexibilities, result object), (3) the batched entry point per
 contact, and (4) a plain numpy FASTSIM (vectorised across strips, marching along x) as the baseline
-measured in the same run. Target (issue 5): <= 0.05 ms per call.
+measured in the same run. Target (issue 5): <= 0.05 ms per call; issue 14: public solve <= 2 x the
+bare kernel.
+
+The batch per contact is not the single solve's figure: 200 contacts return 200 x 1600 cells of
+``px, py, sx, sy, slip`` (10.6 MB), fresh memory on every call, whose first touch (page faults) the
+kernel pays; the single solve's 51 kB come back from the allocator warm. The line shows that share,
+measured in the same run (allocating and touching arrays of the batch's output size), and the batch of
+10 contacts (0.5 MB of output).
 """
 
 from __future__ import annotations
@@ -80,11 +87,21 @@ def main() -> None:
     t_solve = best(lambda: model.solve(pt, XI, ETA, PHI, MU), 500)
     many = [pt] * 200
     t_batch = best(lambda: fastsim_batch(many, XI, ETA, PHI, MU), 5) / len(many)
+    t_batch10 = best(lambda: fastsim_batch(many[:10], XI, ETA, PHI, MU), 100) / 10
+    cells = len(many) * ns * nx
+
+    def fresh_outputs():  # what the batch allocates for its outputs, each page written once
+        for arr in (*(np.zeros(cells) for _ in range(4)), np.zeros(cells, dtype=np.bool_)):
+            arr[:: 4096 // arr.itemsize] = 1
+
+    t_touch = best(fresh_outputs, 5) / len(many)
     t_numpy = best(lambda: numpy_fastsim(pt, pb, L, XI, ETA, PHI, MU), 50)
     print("FASTSIM, 40 x 40 elliptic patch (1600 cells), times per call:")
     print(f"  numba kernel (preallocated)   {t_kernel * 1e3:8.4f} ms")
     print(f"  Fastsim().solve (public API)  {t_solve * 1e3:8.4f} ms")
-    print(f"  fastsim_batch, per contact    {t_batch * 1e3:8.4f} ms   (200 contacts per call)")
+    print(f"  fastsim_batch, per contact    {t_batch * 1e3:8.4f} ms   (200 contacts per call; allocating and first"
+          f" touching its {cells * 33 / 1e6:.1f} MB of output alone: {t_touch * 1e3:.4f} ms per contact;"
+          f" 10 contacts per call: {t_batch10 * 1e3:.4f} ms)")
     print(f"  plain numpy baseline          {t_numpy * 1e3:8.4f} ms")
     print(f"  speed-up kernel / numpy: {t_numpy / t_kernel:6.1f} x; solve / numpy: {t_numpy / t_solve:6.1f} x")
     print(f"  load average: {os.getloadavg()[0]:.1f} (2 shared cores; timings scale with the load)")

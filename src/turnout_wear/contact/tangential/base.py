@@ -32,17 +32,11 @@ def check_finite(name: str, value: float) -> float:
     return v
 
 
-def check_inputs(
+def check_scalar_inputs(
     patch: ContactPatch, xi: float, eta: float, phi: float, mu: float, E: float, nu: float, V: float
 ) -> tuple[float, float, float, float]:
-    """Validate the common inputs of :meth:`solve`; returns ``(xi, eta, phi, mu)`` as floats.
-
-    Raises
-    ------
-    ValueError
-        Naming the argument: NaN/inf creepage, ``mu`` outside ``(0, 1]``, negative or NaN load
-        (``patch.N``), a patch with no area, non-positive ``E``, ``nu`` outside ``[0, 0.5)``, ``V < 0``.
-    """
+    """:func:`check_inputs` without the scan of the patch pressure (for a caller that scans it in compiled
+    code, then raises :func:`pressure_error`); returns ``(xi, eta, phi, mu)`` as floats."""
     xi = check_finite("xi", xi)
     eta = check_finite("eta", eta)
     phi = check_finite("phi", phi)
@@ -62,11 +56,38 @@ def check_inputs(
         raise ValueError(f"patch has no area (semi-axes a={patch.a!r}, b={patch.b!r})")
     if patch.p.size == 0:
         raise ValueError("patch has no area (no cells)")
+    return xi, eta, phi, mu
+
+
+#: Codes of :func:`pressure_error`: the patch pressure is NaN, infinite or negative somewhere; no cell
+#: has a positive pressure.
+PRESSURE_BAD, PRESSURE_NONE = 1, 2
+
+
+def pressure_error(code: int) -> ValueError:
+    """The error :func:`check_inputs` raises for a bad patch pressure (``code`` as :data:`PRESSURE_BAD`)."""
+    if code == PRESSURE_BAD:
+        return ValueError("patch pressure must be finite and >= 0")
+    return ValueError("patch has no area (no cell with positive pressure)")
+
+
+def check_inputs(
+    patch: ContactPatch, xi: float, eta: float, phi: float, mu: float, E: float, nu: float, V: float
+) -> tuple[float, float, float, float]:
+    """Validate the common inputs of :meth:`solve`; returns ``(xi, eta, phi, mu)`` as floats.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: NaN/inf creepage, ``mu`` outside ``(0, 1]``, negative or NaN load
+        (``patch.N``), a patch with no area, non-positive ``E``, ``nu`` outside ``[0, 0.5)``, ``V < 0``.
+    """
+    xi, eta, phi, mu = check_scalar_inputs(patch, xi, eta, phi, mu, E, nu, V)
     pmax = float(patch.p.max())
     if not math.isfinite(pmax) or float(patch.p.min()) < 0.0:
-        raise ValueError("patch pressure must be finite and >= 0")
+        raise pressure_error(PRESSURE_BAD)
     if pmax <= 0.0:
-        raise ValueError("patch has no area (no cell with positive pressure)")
+        raise pressure_error(PRESSURE_NONE)
     return xi, eta, phi, mu
 
 

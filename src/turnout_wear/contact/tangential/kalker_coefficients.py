@@ -28,6 +28,9 @@ from importlib import resources
 import numpy as np
 
 _NU_NODES = (0.0, 0.25, 0.5)
+#: Below this ``g`` (smaller semi-axis over larger) the slender-ellipse asymptotes replace the table.
+G_TABLE_MIN = 0.101
+_KEY_LE, _KEY_GE = "a_le_b_g_is_a_over_b", "a_ge_b_g_is_b_over_a"
 
 
 @dataclass(frozen=True)
@@ -68,6 +71,21 @@ def _tables() -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
 def _rows(name: str, key: str) -> tuple[list[float], list[list[float]]]:
     tab = _tables()[0 if name == "c3" else 1][key]
     return [float(v) for v in tab[:, 0]], [[float(v) for v in row[1:]] for row in tab]
+
+
+@lru_cache(maxsize=1)
+def c3_table_array() -> tuple[np.ndarray, int]:
+    """The C11, C22, C23 table as one float array for compiled code: ``(tab, nle)``.
+
+    Rows ``0:nle`` are the ``a <= b`` case (``g = a/b``), rows ``nle:`` the ``a > b`` case (``g = b/a``),
+    each ascending in ``g``; column 0 is ``g``, column ``1 + 3 k + j`` coefficient ``k`` (C11, C22, C23)
+    at Poisson's ratio ``_NU_NODES[j]``: the values :func:`_interp_table` reads.
+    """
+    gs_le, vals_le = _rows("c3", _KEY_LE)
+    gs_ge, vals_ge = _rows("c3", _KEY_GE)
+    tab = np.array([[g, *v] for g, v in zip(gs_le + gs_ge, vals_le + vals_ge)], dtype=np.float64)
+    tab.flags.writeable = False  # shared by every caller
+    return tab, len(gs_le)
 
 
 @lru_cache(maxsize=8)
@@ -128,11 +146,11 @@ def kalker_coefficients(a: float, b: float, nu: float = 0.3, *, c33: bool = True
         raise ValueError(f"nu must lie in [0, 0.5] for Kalker's table, got {nu!r}")
     if a <= b:
         g = a / b
-        key = "a_le_b_g_is_a_over_b"
+        key = _KEY_LE
     else:
         g = b / a
-        key = "a_ge_b_g_is_b_over_a"
-    if g < 0.101:
+        key = _KEY_GE
+    if g < G_TABLE_MIN:
         c11, c22, c23, c33 = _asymptotes(g, nu, a <= b)
         if c33 is None:
             c33 = _interp_table("c33", key, 0.1, nu, 1)[0]
