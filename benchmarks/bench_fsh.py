@@ -3,9 +3,10 @@
 Run: /work/venv/bin/python benchmarks/bench_fsh.py
 LMA wheel on CHN60 rail (1:40), wheelset shift 3 mm, 62.64 kN. Prints the time of each stage and the
 total per wheel; baseline in the same run: the same chain with the Hertz patch (FH). The paper's FSH
-took 0.12 s per evaluation; target (issue 5): <= 0.5 ms. The contact search includes the undeformed gap
-functions of both wheels' points (compiled, ``contact.geometry.kernels.gap_functions``); the line also
-shows their share (search with and without them).
+took 0.12 s per evaluation; target (issue 5): <= 0.5 ms, issue 14: <= 0.25 ms. The contact search
+includes the undeformed gap functions of both wheels' points (compiled,
+``contact.geometry.kernels.gap_functions``); the line also shows their share (search with and without
+them).
 """
 
 from __future__ import annotations
@@ -54,6 +55,7 @@ def main() -> None:
     print(f"  load average at the end: {os.getloadavg()[0]:.1f} (2 cores; timings scale with the load)")
     print("  target <= 0.5 ms per wheel ->", "met" if t_fsh <= 5e-4 else "NOT met",
           f"(paper: 120 ms; speed-up vs paper {0.12 / t_fsh:.0f} x)")
+    print("  issue 14 target <= 0.25 ms per wheel ->", "met" if t_fsh <= 2.5e-4 else "NOT met")
 
 
 if __name__ == "__main__":

@@ -336,3 +336,66 @@ def test_random_wheelset_positions_converge(name):
         for s in sols:
             assert np.all(np.isfinite(s.patch.p)) and np.all(s.patch.p >= 0.0)
             assert s.patch.model == name
+
+
+def _patch_arrays(pt):
+    from dataclasses import fields
+
+    return [getattr(pt, f.name) for f in fields(pt)]
+
+
+@pytest.mark.parametrize("name", ["stripes", "kik_piotrowski"])
+def test_compiled_gap_path_equals_numpy_path_bit_for_bit(name):
+    """Issue 14: the search's increasing gap samples take one compiled pass (``_gap_kernel``); samples
+    in any other order take the numpy path that sorts them. Both give the same patch, float for float,
+    on real contact points (LMA / CHN60 and S1002 / UIC60, both wheels, several shifts)."""
+    from dataclasses import replace
+
+    from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
+    from turnout_wear.profiles.builtin import builtin_profile
+
+    model = NORMAL_MODELS.get(name)()
+    n = 0
+    for wn, rn in (("LMA", "CHN60"), ("S1002", "UIC60")):
+        wheel = builtin_profile(wn)
+        ws = WheelsetGeometry(wheel, flange_back=wheel.meta.get("back_to_back"))
+        wc = [contact_points(ws, TrackSection((builtin_profile(rn),)), y) for y in (-6e-3, 0.0, 3e-3, 8e-3)]
+        for cp in [p for c in wc for p in c.points if p.gap_y.size >= 5]:
+            rev = replace(cp, gap_y=cp.gap_y[::-1].copy(), gap_h=cp.gap_h[::-1].copy(),
+                          roll_radius_y=cp.roll_radius_y[::-1].copy())
+            for a, b in zip(_patch_arrays(model.solve(cp, N)), _patch_arrays(model.solve(rev, N))):
+                assert np.array_equal(a, b) if isinstance(a, np.ndarray) else a == b
+            n += 1
+    assert n >= 8
+
+
+def test_compiled_gap_path_errors():
+    """The compiled pass raises the numpy path's errors (NaN sample, non-positive rolling curvature)."""
+    from dataclasses import replace
+
+    cp = quadratic_point(1.0, 2.0)
+    h = cp.gap_h.copy()
+    h[7] = np.nan
+    for bad in (replace(cp, gap_h=h), replace(cp, gap_h=h[::-1].copy(), gap_y=cp.gap_y[::-1].copy())):
+        with pytest.raises(ValueError, match="NaN"):
+            NORMAL_MODELS.get("kik_piotrowski")().solve(bad, N)
+    with pytest.raises(ValueError, match="curvature sum must be positive"):
+        NORMAL_MODELS.get("kik_piotrowski")().solve(replace(cp, curv_wheel_roll=-1.0, roll_radius_y=np.zeros(0)), N)
+
+
+def test_patch_fields_equal_numpy_formulas():
+    """``_patch_fields`` computes the cell fields element by element as numpy does (bit for bit)."""
+    from turnout_wear.contact.normal.semi_hertz import _patch_fields
+
+    rng = np.random.default_rng(4)
+    for ns, nx in ((40, 40), (7, 13), (1, 1)):
+        a = rng.uniform(0.0, 8e-3, ns) * (rng.random(ns) > 0.2)
+        y = np.sort(rng.uniform(-5e-3, 5e-3, ns))
+        i = (np.arange(nx) + 0.5) / nx
+        x = -a[:, None] + 2.0 * a[:, None] * i[None, :]
+        shape = np.sqrt(np.maximum(a[:, None] ** 2 - x * x, 0.0))
+        ref = (shape, shape * (2.0 * a / nx)[:, None], 2.0 * a, float(a.max()), int(np.count_nonzero(a > 0)), -a,
+               0.02 + y, 0.01 + y * math.cos(0.3))
+        got = _patch_fields(a, y, nx, 0.02, 0.01, math.cos(0.3))
+        for r, g in zip(ref, got):
+            assert np.array_equal(r, g)

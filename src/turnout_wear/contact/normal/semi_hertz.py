@@ -171,18 +171,64 @@ class _Gap:
     i0: int
 
 
+@numba.njit(cache=True)
+def _gap_kernel(y, h, rr, use_rr, kR, k0, krail):  # pragma: no cover - compiled
+    """:func:`_gap_of` on samples already in increasing ``y`` order, element by element the same
+    operations. Returns ``(code, h - h[i0], A, i0)``: code 0, or 1 a NaN/inf sample, 2 ``y`` not strictly
+    increasing (the caller sorts in numpy), 3 a rolling curvature sum ``A <= 0``."""
+    n = y.shape[0]
+    hr = np.empty(n)
+    A = np.empty(n)
+    for i in range(n):
+        if not (np.isfinite(y[i]) and np.isfinite(h[i])):
+            return 1, hr, A, 0
+    for i in range(n - 1):
+        if not y[i] < y[i + 1]:
+            return 2, hr, A, 0
+    if use_rr:
+        for i in range(n):
+            if not rr[i] > 0:
+                use_rr = False
+                break
+    for i in range(n):
+        kw = kR / rr[i] if use_rr else k0
+        A[i] = 0.5 * (kw + krail)
+        if not A[i] > 0:
+            return 3, hr, A, 0
+    i0 = 0
+    for i in range(1, n):
+        if h[i] < h[i0]:
+            i0 = i
+    for i in range(n):
+        hr[i] = h[i] - h[i0]
+    return 0, hr, A, i0
+
+
+_GAP_ERRORS = {1: "contact point gap_y/gap_h contain NaN",
+               3: "rolling-direction curvature sum must be positive across the patch"}
+
+
 def _gap_of(cp: ContactPoint) -> _Gap:
     y = np.asarray(cp.gap_y, dtype=float)
     h = np.asarray(cp.gap_h, dtype=float)
     if y.size < 5 or y.shape != h.shape:
         raise ValueError("contact point needs gap_y and gap_h (same length, >= 5 samples) for a semi-Hertz model")
+    k0 = cp.curv_wheel_roll
+    rr = np.asarray(cp.roll_radius_y, dtype=float) if cp.roll_radius_y is not None else np.zeros(0)
+    use_rr = rr.shape == y.shape and cp.rolling_radius > 0
+    if y.ndim == 1:
+        # the search's samples are increasing: one compiled pass (the numpy path below is the reference)
+        code, hr, A, i0 = _gap_kernel(y, h, rr if use_rr else y, bool(use_rr), k0 * cp.rolling_radius if use_rr
+                                      else 0.0, float(k0), float(cp.curv_rail_roll))
+        if code == 0:
+            return _Gap(y=y, h=hr, A=A, y0=float(y[i0]), i0=int(i0))
+        if code != 2:
+            raise ValueError(_GAP_ERRORS[code])
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(h))):
         raise ValueError("contact point gap_y/gap_h contain NaN")
     order = np.argsort(y)
     y, h = y[order], h[order]
-    k0 = cp.curv_wheel_roll
-    rr = np.asarray(cp.roll_radius_y, dtype=float) if cp.roll_radius_y is not None else np.zeros(0)
-    if rr.shape == y.shape and cp.rolling_radius > 0 and np.all(rr > 0):
+    if use_rr and np.all(rr > 0):
         k_w = k0 * cp.rolling_radius / rr[order]
     else:
         k_w = np.full_like(y, k0)
@@ -276,23 +322,63 @@ class _SemiHertzBase:
         return self._patch(cp, gap, y, dy, a, N, nx, delta0)
 
     def _patch(self, cp, gap, y, dy, a, N, nx, delta0) -> ContactPatch:
-        i = (np.arange(nx) + 0.5) / nx
-        x = -a[:, None] + 2.0 * a[:, None] * i[None, :]
-        shape = np.sqrt(np.maximum(a[:, None] ** 2 - x * x, 0.0))
-        dxs = 2.0 * a / nx
-        load = float(np.sum(shape * dxs[:, None]) * dy)
+        # elementwise in compiled code (the same operations as numpy's); the sums stay numpy's
+        shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail = _patch_fields(
+            a, y, nx, float(cp.s_rail), float(cp.y_rail), math.cos(cp.angle))
+        load = float(shape_dx.sum() * dy)
         p = shape * (N / load)
-        area = float(np.sum(2.0 * a) * dy)
-        length = 2.0 * float(a.max())
-        width = float(np.count_nonzero(a > 0)) * dy
+        area = float(two_a.sum() * dy)
+        length = 2.0 * amax
+        width = float(nwide) * dy
         a_eq = math.sqrt(area / math.pi) * math.sqrt(length / width)
         b_eq = math.sqrt(area / math.pi) * math.sqrt(width / length)
         # strip centres relative to the contact point (y = 0 in the tangent plane)
         return ContactPatch(
-            N=N, y=y.copy(), dy=dy, x_lead=a.copy(), x_trail=-a, p=p, a=a_eq, b=b_eq, angle=cp.angle,
-            s_rail=cp.s_rail + y, y_rail=cp.y_rail + y * math.cos(cp.angle), rail_index=cp.rail_index,
-            model=self.name, penetration=delta0,
+            N=N, y=y.copy(), dy=dy, x_lead=a.copy(), x_trail=x_trail, p=p, a=a_eq, b=b_eq, angle=cp.angle,
+            s_rail=s_rail, y_rail=y_rail, rail_index=cp.rail_index, model=self.name, penetration=delta0,
         )
+
+
+@numba.njit(cache=True)
+def _patch_fields(a, y, nx, s0, y0, cos_angle):  # pragma: no cover - compiled
+    """The cell fields of a semi-elliptic strip patch, element by element as numpy computes them:
+    ``shape = sqrt(max(a^2 - x^2, 0))`` at the cell centres ``x = -a + 2 a (i + 1/2) / nx``,
+    ``shape * dx`` with ``dx = 2 a / nx``, ``2 a``, ``max(a)`` (NaN if any), the strips with ``a > 0``,
+    ``-a`` and the rail coordinates ``s0 + y``, ``y0 + y cos(angle)``."""
+    ns = a.shape[0]
+    ci = np.empty(nx)
+    for i in range(nx):
+        ci[i] = (i + 0.5) / nx
+    shape = np.empty((ns, nx))
+    shape_dx = np.empty((ns, nx))
+    two_a = np.empty(ns)
+    x_trail = np.empty(ns)
+    s_rail = np.empty(ns)
+    y_rail = np.empty(ns)
+    amax = a[0]
+    nwide = 0
+    for j in range(ns):
+        aj = a[j]
+        two_a[j] = 2.0 * aj
+        dxj = 2.0 * aj / nx
+        for i in range(nx):
+            x = -aj + 2.0 * aj * ci[i]
+            v = aj * aj - x * x
+            if not (v >= 0.0 or v != v):  # np.maximum(v, 0.0)
+                v = 0.0
+            sh = np.sqrt(v)
+            shape[j, i] = sh
+            shape_dx[j, i] = sh * dxj
+        if aj != aj or amax != amax:  # a.max() propagates NaN
+            amax = np.nan
+        elif aj > amax:
+            amax = aj
+        if aj > 0:
+            nwide += 1
+        x_trail[j] = -aj
+        s_rail[j] = s0 + y[j]
+        y_rail[j] = y0 + y[j] * cos_angle
+    return shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail
 
 
 @dataclass(frozen=True)
