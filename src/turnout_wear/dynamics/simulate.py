@@ -88,8 +88,63 @@ def static_equilibrium(sys_: System, tol: float = 1e-9, max_iter: int = 30, y0: 
     except ConvergenceError as exc:
         try:
             return _solve_static(sys_, tol, max_iter, y0, s0, hold_rail_lateral=True)
-        except ConvergenceError:
-            raise exc from None
+        except ConvergenceError as exc_held:
+            start = getattr(exc_held, "state", None)
+            Y = _settle_at_rest(sys_, start if start is not None else getattr(exc, "state", None), s0)
+            if Y is None:
+                raise exc from None
+            return Y
+
+
+#: Simulated time (s) and step (s) of :func:`_settle_at_rest`: three periods of the slowest vertical
+#: mode of the car bodies on their secondary suspension (about 1 Hz; at a damping ratio of 0.2 its
+#: amplitude falls to 2 %), at the RK4 step of the 350 km/h passages. The start is the Newton solve's
+#: last iterate, within the contact jump of an equilibrium, so the faster modes start small.
+SETTLE_TIME = 3.0
+SETTLE_DT = 2.0e-4
+
+
+def _settle_at_rest(sys_: System, Y_start: np.ndarray | None, s0: float) -> np.ndarray | None:
+    """The state the standing train settles to from ``Y_start``: the equations of motion at zero speed
+    (no creep forces), integrated with RK4 for :data:`SETTLE_TIME` with the suspension's and track's
+    own damping; ``None`` if the integration leaves finite values.
+
+    The last fallback of :func:`static_equilibrium`, where neither Newton solve finds a state of zero
+    acceleration: on worn profiles a contact point can jump with the position of the wheel or of the
+    light rail body, and the accelerations then have no exact zero near the start. The damped motion
+    still comes to rest within the jump (the residual acceleration is that of the jump, not of a
+    transient), and the passage starts from there. The wheels stand at the train's starting position,
+    before the turnout's entry; the run-in settles what remains.
+    """
+    if Y_start is None:
+        return None
+    args = _static_args(sys_, s0)
+    Y = np.array(Y_start, dtype=float)
+    n = int(round(SETTLE_TIME / SETTLE_DT))
+    nws, Kc = sys_.n_ws, sys_.tab.shape[3]
+    rec = (np.full(1, np.nan), np.zeros((1, sys_.nq)), np.zeros((1, 6 * sys_.nbod)),
+           np.zeros((1, nws, 2, Kc, K.NCF)), np.zeros((1, nws, 2, 2)))
+    event = np.zeros(3)
+    # the passages' own integrator, recording nothing but the first state
+    _, _, steps = K.run_rk4(Y, 0.0, SETTLE_DT, n, n + 1, *rec, 0, *args, np.zeros(2 * nws), event)
+    if event[0] != 0 or steps < n or not np.all(np.isfinite(Y)):
+        return None
+    # Without creep forces the traction torques spin the wheelsets up about their axles and the train
+    # rolls as one rigid body along the track (free motions the static solve leaves alone): the axle
+    # angles go back to the start and each car's longitudinal drift is taken off its bodies, so that
+    # the train stands where it stood. The velocities the damping left are dropped.
+    kind = sys_.bod[:, K.B_KIND]
+    for b in np.flatnonzero(kind == KIND_WS):
+        Y[6 * b + 4] = Y_start[6 * b + 4]
+    cars = np.flatnonzero(kind == KIND_CAR)
+    for i, c in enumerate(cars):
+        end = cars[i + 1] if i + 1 < cars.size else sys_.nbod
+        drift = Y[6 * c] - Y_start[6 * c]
+        for b in range(c, end):
+            if kind[b] != KIND_RAIL:
+                Y[6 * b] -= drift
+    Y[sys_.nq: 2 * sys_.nq] = 0.0
+    return Y
 
 
 def _rail_lateral_dofs(sys_: System) -> set[int]:
@@ -175,8 +230,10 @@ def _solve_static(sys_: System, tol: float = 1e-9, max_iter: int = 30, y0: float
     if not newton(Y, max_iter, damped=False):
         Y = Y_lin
         if not newton(Y, 4 * max_iter, damped=True):
-            raise ConvergenceError(f"static equilibrium: residual {np.max(np.abs(resid(Y))):.3e} after "
+            err = ConvergenceError(f"static equilibrium: residual {np.max(np.abs(resid(Y))):.3e} after "
                                    f"{max_iter} Newton and {4 * max_iter} damped Newton iterations")
+            err.state = Y  # the last iterate: where :func:`_settle_at_rest` starts
+            raise err
     return Y
 
 

@@ -64,3 +64,35 @@ def test_the_fallback_is_taken_only_where_the_full_solve_fails(one_car, monkeypa
     monkeypatch.setattr(S, "_solve_static", always_failing)
     with pytest.raises(ConvergenceError, match=r"held: False"):  # the full solve's reason is reported
         S.static_equilibrium(one_car)
+
+
+def test_where_no_solve_converges_the_standing_train_settles_to_rest(one_car, monkeypatch):
+    """Last fallback: the damped equations of motion at zero speed, from the solves' last iterate, come
+    to rest at the equilibrium (here one exists, so it is the reference): the car body dropped 2 mm
+    out of its equilibrium returns to it, with accelerations near zero and the velocities zeroed."""
+    real = S._solve_static
+    eq = real(one_car)
+    body_z = 2  # the car body's vertical displacement (body 0)
+    start = eq.copy()
+    start[body_z] += 2e-3
+
+    def failing(sys_, tol=1e-9, max_iter=30, y0=0.0, s0=0.0, hold_rail_lateral=False):
+        err = ConvergenceError(f"no equilibrium (held: {hold_rail_lateral})")
+        err.state = start.copy()
+        raise err
+
+    monkeypatch.setattr(S, "_solve_static", failing)
+    Y = S.static_equilibrium(one_car)
+    nq = one_car.nq
+    assert np.all(Y[nq:2 * nq] == 0.0)
+    # the 1 Hz body mode at about 0.2 damping keeps some per cent of its start after 3 s
+    assert abs(Y[body_z] - eq[body_z]) < 0.1 * 2e-3
+    dofs = S._static_dofs(one_car)
+    # every solved coordinate back within 0.2 mm / mrad (the axle spin and the train's roll along the
+    # track, free motions, are undone), the accelerations a small fraction of g
+    assert np.abs(Y[dofs[dofs < nq]] - eq[dofs[dofs < nq]]).max() < 2e-4
+    assert np.abs(_residual(one_car, Y, dofs)).max() < 0.5
+    # a start the integration cannot continue from is not settled: the full solve's reason is raised
+    start[:] = np.nan
+    with pytest.raises(ConvergenceError, match=r"held: False"):
+        S.static_equilibrium(one_car)
