@@ -22,6 +22,7 @@ from typing import Any
 
 from turnout_wear.dynamics.time_step import auto_time_step
 from turnout_wear.errors import ScenarioError
+from turnout_wear.simulation.config import ScenarioSI, scenario_si
 
 
 @dataclass(frozen=True)
@@ -286,6 +287,15 @@ class Scenario:
     def n_passages(self) -> float:
         """Number of train passages to reach the tonnage: ``tonnage / train mass``."""
         return self["run.tonnage_Mt"] * 1e6 / self["run.train_mass_t"]
+
+    @property
+    def si(self) -> ScenarioSI:
+        """Every section typed and in SI units, parsed once (:mod:`turnout_wear.simulation.config`)."""
+        cached = self.__dict__.get("_si")
+        if cached is None:
+            cached = scenario_si(self.values, DESIGN_SPEED_KMH)
+            object.__setattr__(self, "_si", cached)
+        return cached
 
 
 def parse_scenario_dict(data: dict, path: str | None = None) -> Scenario:
