@@ -59,30 +59,18 @@ def _kappa_from_turnout(turnout, route: str):
 
 
 def _geometry_tables(turnout, route: str, y: np.ndarray, dx: float, map_fn=None):
-    """Measured-profile turnout tables from the geometry stage."""
+    """Measured-profile turnout tables from the geometry stage: the sections every ``dx`` refined in the
+    switch and frog transfer zones (:func:`~turnout_wear.contact.geometry.table_cache.cached_route_tables`),
+    the same for every call with this wheel, turnout, route and grid: computed once, then read."""
     from turnout_wear.contact.geometry import WheelsetGeometry
     from turnout_wear.contact.geometry import component_tables as ct
-    from turnout_wear.contact.geometry import table_cache as tc
-    from turnout_wear.contact.geometry.tables import turnout_section
+    from turnout_wear.contact.geometry.table_cache import cached_route_tables
     from turnout_wear.profiles import builtin_profile
 
     ws = WheelsetGeometry(builtin_profile("LMA"))
     length = float(turnout.route_length(route))
     xs = [float(v) for v in np.arange(0.0, length + 1e-9, dx)]
-
-    def make(xx):
-        return ct.component_table(ws, turnout_section(turnout, float(xx), route), y)
-
-    def build():
-        # one potential contact per rail component and wheel zone, slots of consistent identity,
-        # refined in the switch and frog transfer zones (the legacy turnout_tables number points per node)
-        tabs = dict(zip(xs, map_fn(make, xs) if map_fn is not None else [make(v) for v in xs], strict=True))
-        return ct.refined_positions(tabs, make, ct.REFINE_DX, map_fn=map_fn)
-
-    # the same tables for every call with this wheel, turnout, route and grid: computed once, then read
-    key = tc.content_key("dynamics route tables", tc.wheelset_parts(ws), tc.turnout_parts(turnout), route,
-                         np.asarray(y, float), np.array(xs))
-    tabs, _ = tc.cached_tables(key, build)
+    tabs, _ = cached_route_tables("dynamics route tables", ws, turnout, route, y, xs, map_fn=map_fn)
     order = sorted(tabs)
     return ct.stack_components(np.asarray(order), [tabs[v] for v in order])
 

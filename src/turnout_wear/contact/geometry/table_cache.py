@@ -13,6 +13,10 @@ grids. They are stored once under :func:`~turnout_wear.contact.geometry.tables.c
 
 Writes go to a temporary file renamed into place (atomic); an unreadable or inconsistent entry is
 recomputed and overwritten, never trusted. ``TURNOUT_WEAR_NO_TABLE_CACHE=1`` turns the cache off.
+
+:func:`cached_route_tables` is the one way a route's new-profile tables are made: the sections at the
+given positions, refined in the switch and frog transfer zones, from the cache or built and stored (the
+dynamics' route setup and the wear loop's route tables both use it).
 """
 
 from __future__ import annotations
@@ -159,6 +163,54 @@ def load_tables(key: str, cache: Path | None = None) -> dict[float, ComponentTab
             return out
     except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile):
         return None
+
+
+def cached_route_tables(label: str, wheelset, turnout, route: str, y, positions, *, map_fn=None,
+                        cache: Path | None = None) -> tuple[dict[float, ComponentTable], bool]:
+    """``(tables, hit)``: the new-profile per-component tables of ``route`` through ``turnout``.
+
+    One table per position of ``positions`` (m, sorted), plus the sections
+    :func:`~turnout_wear.contact.geometry.component_tables.refined_positions` adds in the transfer zones,
+    each of the turnout's section at that position (:func:`~turnout_wear.contact.geometry.tables.
+    turnout_section`) on the lateral grid ``y`` (m). Read from the cache under the key of ``label`` (the
+    caller's name of the set, part of the key), the wheelset, the turnout, the route, ``y`` and the
+    positions, or built and stored there.
+
+    Parameters
+    ----------
+    label : str
+        Name of the table set in the cache key (``"route tables"``: the wear loop's;
+        ``"dynamics route tables"``: :func:`turnout_wear.dynamics.routes.route_setup`'s).
+    wheelset : WheelsetGeometry
+    turnout : Turnout
+    route : {"straight", "diverging"}
+    y : array_like
+        Lateral grid (m).
+    positions : sequence of float
+        Route positions of the sections (m), sorted.
+    map_fn : callable, optional
+        ``map_fn(fn, items) -> list``: how the tables of many sections are computed (e.g. a parallel
+        map); default serial.
+    cache : Path, optional
+        Cache directory; default :func:`~turnout_wear.contact.geometry.tables.cache_dir`.
+    """
+    from turnout_wear.contact.geometry import component_tables as ct
+    from turnout_wear.contact.geometry.tables import turnout_section
+
+    y = np.asarray(y, float)
+    xs = [float(x) for x in positions]
+
+    def make(x):
+        return ct.component_table(wheelset, turnout_section(turnout, float(x), route), y)
+
+    def build():
+        # one potential contact per rail component and wheel zone, slots of consistent identity,
+        # refined in the switch and frog transfer zones
+        tabs = dict(zip(xs, map_fn(make, xs) if map_fn is not None else [make(x) for x in xs], strict=True))
+        return ct.refined_positions(tabs, make, map_fn=map_fn)
+
+    key = content_key(label, wheelset_parts(wheelset), turnout_parts(turnout), route, y, np.array(xs))
+    return cached_tables(key, build, cache)
 
 
 def cached_tables(key: str, build: Callable[[], dict[float, ComponentTable]],
