@@ -43,8 +43,8 @@ SHIFT_MM = (0.30, -0.20)  # ... then this shift (dy, dz)
 
 def synthetic_profile():
     """The synthetic worn switch-rail profile (a :class:`turnout_wear.profiles.Profile`, m) and its meta."""
-    from turnout_wear.simulation.engine import new_section_profile
     from turnout_wear.simulation.scenario import default_scenario
+    from turnout_wear.simulation.sections import new_section_profile
 
     # the new profile validate/calibrate compare with (default scenario: the built-in CN18, straight
     # route; the component is the section's machined rail, the straight switch rail)

@@ -12,8 +12,8 @@ import xarray as xr
 
 from turnout_wear.profiles import write_profile
 from turnout_wear.simulation.api import run_scenario
-from turnout_wear.simulation.engine import new_section_profile
 from turnout_wear.simulation.scenario import default_scenario, write_scenario
+from turnout_wear.simulation.sections import new_section_profile
 
 pytestmark = pytest.mark.slow
 

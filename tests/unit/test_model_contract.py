@@ -27,6 +27,7 @@ import pytest
 from turnout_wear.contact.normal import NORMAL_MODELS
 from turnout_wear.contact.tangential import TANGENTIAL_MODELS
 from turnout_wear.dynamics.contact_law import DYNAMICS_CREEP_LAWS
+from turnout_wear.dynamics.passages import PASSAGE_MODELS
 from turnout_wear.errors import ScenarioError
 from turnout_wear.registry import Registry
 from turnout_wear.simulation.scenario import SCHEMA, model_parameter_keys
@@ -39,6 +40,7 @@ REGISTRIES = {
     "wear": WEAR_MODELS,
     "smoothing": SMOOTHERS,
     "dynamics_creep_law": DYNAMICS_CREEP_LAWS,
+    "passage": PASSAGE_MODELS,
 }
 MEMBERS = [(family, name) for family, reg in REGISTRIES.items() for name in reg.names()]
 
@@ -75,6 +77,15 @@ def test_the_registries_know_their_scenario_keys():
         section, _, key = model_key.partition(".")
         assert SCHEMA[section][key].default in reg
     assert DYNAMICS_CREEP_LAWS.field == "dynamics.creep_law"
+    # the passage models' parameters come from several dynamics keys (simulation.models.PASSAGE_KEYS)
+    assert PASSAGE_MODELS.field == "dynamics.model" and SCHEMA["dynamics"]["model"].registry == "passage"
+    assert SCHEMA["dynamics"]["model"].default in PASSAGE_MODELS
+    from turnout_wear.simulation.models import PASSAGE_KEYS
+
+    for name in PASSAGE_MODELS:
+        for p in PASSAGE_MODELS.parameters(name):
+            key = PASSAGE_KEYS[p][0]
+            assert key.partition(".")[2] in SCHEMA[key.partition(".")[0]], (name, p)
 
 
 def test_creep_law_codes_are_distinct_class_constants():

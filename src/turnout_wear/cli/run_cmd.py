@@ -225,7 +225,7 @@ def calibrate(scenario_path, measured, section, component, tonnage, out_dir, ali
     be example:straight_4821, the shipped SYNTHETIC example profile (not a measurement)."""
     from turnout_wear.errors import ScenarioError
     from turnout_wear.simulation.calibrate import fit_coefficient_scale
-    from turnout_wear.simulation.engine import new_section_profile
+    from turnout_wear.simulation.sections import new_section_profile
     from turnout_wear.validation.align import measured_wear_depth, normal_depth, surface_indices
 
     sc = _load(scenario_path)

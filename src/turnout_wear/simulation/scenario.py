@@ -100,7 +100,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "dynamics": {
         "model": Key("multibody", "passage model: multibody (the 4-car vehicle-turnout dynamics after every "
                      "profile update) or quasi_static (screening: centred wheelsets at a spread of lateral "
-                     "positions, static loads)", kind=str, choices=("multibody", "quasi_static")),
+                     "positions, static loads)", kind=str, registry="passage"),
         "creep_law": Key("shen_hedrick_elkins", "fast creep law inside the dynamics", kind=str,
                          choices=("shen_hedrick_elkins", "polach", "kalker_linear")),
         "time_step_s": Key(0.0, "integrator step, s; 0 chooses it from the speed (2e-4 s at 350 km/h, 3.3e-4 s at 80 km/h: "
@@ -179,6 +179,10 @@ def _registry(name: str):
         from turnout_wear.smoothing import SMOOTHERS
 
         return SMOOTHERS
+    if name == "passage":
+        from turnout_wear.dynamics.passages import PASSAGE_MODELS
+
+        return PASSAGE_MODELS
     raise KeyError(name)
 
 
@@ -542,7 +546,7 @@ def _check_work_bounds(values: dict, path: str | None) -> None:
 
 def _check_report_sections(values: dict, path: str | None) -> None:
     """Every ``turnout.report_sections`` entry names a section of the turnout design and some lie on the
-    route (the check :func:`turnout_wear.simulation.engine.reported_names` repeats at build time), so that
+    route (the check :func:`turnout_wear.simulation.sections.reported_names` repeats at build time), so that
     ``scenario check`` finds a misspelt name. Reads the design file only when the list is not empty."""
     names = values["turnout"]["report_sections"]
     if not names:

@@ -41,21 +41,18 @@ def test_one_car_through_the_turnout(route, speed):
 @pytest.fixture(scope="module")
 def resampled_run():
     """The 4-car unit through CN18 straight at 350 km/h on the wear loop's own tables: the sections
-    resampled at 0.1 mm arc length (``MultibodyPassage._tables``), as the wear loop runs it."""
-    from turnout_wear.simulation.engine import MultibodyPassage, build_run
+    resampled at 0.1 mm arc length (``MultibodyPassage.tables``), as the wear loop runs it."""
+    from turnout_wear.simulation.engine import build_run
     from turnout_wear.simulation.scenario import default_scenario
 
     sc = default_scenario()
     setup = build_run(sc)
     eng = setup.engine
-    by_x = {}
-    for s in setup.sections:
-        by_x.setdefault(s.x, {})[s.side] = s
-    xs = np.array(sorted(by_x))
-    tables = MultibodyPassage(sc, eng.train)._tables(eng, by_x, xs)
+    psecs = eng.passage_sections(setup.sections)[1]
+    tables = eng.passage.tables(eng.inputs, psecs)
     ds = simulate(eng.train, tables, 350.0, model="traction", route="straight",
-                  kappa=MultibodyPassage._kappa(None, eng), dt=2e-4, creep_law="shen_hedrick_elkins", mu=0.35)
-    return ds, xs
+                  kappa=eng.inputs.config.curvature_knots, dt=2e-4, creep_law="shen_hedrick_elkins", mu=0.35)
+    return ds, np.array([ps.x_m for ps in psecs])
 
 
 #: The frog transfer (wing rail to point rail) of CN18 straight: the rigid wheel path has a V-shaped

@@ -8,6 +8,7 @@ the seed, so the engines made here for other ``dynamics`` keys reuse them; every
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 
@@ -15,8 +16,11 @@ import numpy as np
 import pytest
 from scipy.stats import f as f_dist
 
+from turnout_wear.dynamics.passages import PASSAGE_MODELS
+from turnout_wear.dynamics.passages.multibody import MultibodyPassage
 from turnout_wear.errors import ScenarioError
-from turnout_wear.simulation.engine import MultibodyPassage, WearEngine, build_run
+from turnout_wear.simulation.engine import build_run
+from turnout_wear.simulation.models import passage_parameters
 from turnout_wear.simulation.scenario import default_scenario
 
 BASE = {"turnout.route": "straight", "turnout.section_spacing_mm": 3000.0}
@@ -31,31 +35,23 @@ def _scenario(**over):
     return default_scenario().with_overrides({**BASE, **{f"dynamics.{k}": v for k, v in over.items()}})
 
 
-def _by_x(sections):
-    by_x = {}
-    for s in sections:
-        by_x.setdefault(s.x, {})[s.side] = s
-    return by_x, np.array(sorted(by_x))
-
-
 @pytest.fixture(scope="module")
 def base():
     """The default-irregularity run (german_low, seed 0) with its route tables built."""
     setup = build_run(_scenario())
-    by_x, xs = _by_x(setup.sections)
-    setup.engine.passage._tables(setup.engine, by_x, xs)
+    eng = setup.engine
+    eng.passage.tables(eng.inputs, eng.passage_sections(setup.sections)[1])
     return setup
 
 
 def _setup(base, **over):
-    """The run of the reduced scenario with ``dynamics`` overrides: ``base``'s engine rebuilt around a
-    new passage model of the overridden scenario (what ``build_run`` does, without loading the turnout
-    again), sharing the new-profile table cache."""
+    """The run of the reduced scenario with ``dynamics`` overrides: ``base``'s engine with the passage
+    model of the overridden scenario (what ``build_run`` builds, without loading the turnout again),
+    sharing the route's new-profile tables."""
     sc = _scenario(**over)
-    e = base.engine
-    passage = MultibodyPassage(sc, e.train)
-    passage._plain = e.passage._plain
-    return dataclasses.replace(base, engine=WearEngine(sc, e.turnout, e.wheelset, e.train, e.models, passage))
+    eng = copy.copy(base.engine)
+    eng.passage = PASSAGE_MODELS.build(sc["dynamics.model"], passage_parameters(sc))
+    return dataclasses.replace(base, engine=eng)
 
 
 def _depths(pw):
@@ -70,17 +66,17 @@ def _same(a, b) -> bool:
 def test_same_seed_is_bit_identical_and_seed_or_update_change_it(base):
     eng, secs = base.engine, base.sections
     w0 = eng.wear_per_passage(secs, update_index=0)
-    seeds0 = list(eng.passage.last_seeds)
+    seeds0 = list(eng.last_records.seeds)
     w0_again = eng.wear_per_passage(secs, update_index=0)
     assert _same(w0, w0_again)
     assert max(float(d.max()) for d in _depths(w0)) > 0
     # a fresh engine of the same scenario draws the same track
     fresh = _setup(base)
     assert _same(w0, fresh.engine.wear_per_passage(fresh.sections, update_index=0))
-    assert fresh.engine.passage.last_seeds == seeds0 == [MultibodyPassage.realisation_seed(0, 0, 0)]
+    assert list(fresh.engine.last_records.seeds) == seeds0 == [MultibodyPassage.realisation_seed(0, 0, 0)]
     # the next update and another base seed draw other track, so other wear
     w1 = eng.wear_per_passage(secs, update_index=1)
-    assert eng.passage.last_seeds == [MultibodyPassage.realisation_seed(0, 1, 0)] != seeds0
+    assert list(eng.last_records.seeds) == [MultibodyPassage.realisation_seed(0, 1, 0)] != seeds0
     assert not _same(w0, w1)
     other = _setup(base, seed=1)
     assert not _same(w0, other.engine.wear_per_passage(other.sections, update_index=0))
@@ -99,10 +95,9 @@ def test_irregularity_reaches_the_dynamics_and_y_is_relative_to_the_displaced_ra
     results = {}
     for kind in ("none", "german_low"):
         setup = base if kind == "german_low" else _setup(base, irregularity="none")
-        mp, eng = setup.engine.passage, setup.engine
-        by_x, xs = _by_x(setup.sections)
-        passes = mp.passes(eng, by_x, xs, update_index=0)
-        results[kind] = (mp.last_result, passes, mp.last_seeds)
+        eng = setup.engine
+        recs = eng.passage.passes(eng.inputs, eng.passage_sections(setup.sections)[1], update_index=0)
+        results[kind] = (recs.result, recs.wheels, list(recs.seeds))
     (ds0, p0, s0), (ds1, p1, s1) = results["none"], results["german_low"]
     assert s0 == [] and len(s1) == 1
     y0, y1 = ds0["ws_y_rel_mm"].values, ds1["ws_y_rel_mm"].values
@@ -118,10 +113,9 @@ def test_irregularity_reaches_the_dynamics_and_y_is_relative_to_the_displaced_ra
     # WheelPass.y is relative to the displaced rails: the engine's contact search at y finds the points
     # the dynamics touched (y_rail); measured median mismatch 0.02 mm, 1.4 mm without the correction
     eng = base.engine
-    by_x, xs = _by_x(base.sections)
     err = []
-    for ix, x in enumerate(xs):
-        sec = eng.track_section(by_x[x]["left"], by_x[x]["right"])
+    for ix, ps in enumerate(eng.passage_sections(base.sections)[1]):
+        sec = ps.track
         for pair in p1[ix]:
             wc = contact_points(eng.wheelset, sec, float(np.clip(pair[0].y, -0.03, 0.03)), float(pair[0].psi))
             err += [min(abs(p.y_rail - c.y_rail) for p in wc.side(wp.side)) for wp in pair
@@ -131,7 +125,7 @@ def test_irregularity_reaches_the_dynamics_and_y_is_relative_to_the_displaced_ra
 
 
 @pytest.mark.slow
-def test_mean_of_n_realisations_spreads_as_one_over_sqrt_n(base):
+def test_mean_of_n_realisations_spreads_as_one_over_sqrt_n(base, monkeypatch):
     """The scalar of a passage: the mean lateral displacement (relative to the track) of the wheelsets
     at the worn sections. ``M_PASSAGES`` single realisations ``r = 0..M-1`` of update 0 (independent
     seeds) are grouped into disjoint groups of ``N`` consecutive ones; the standard deviation of the
@@ -146,28 +140,29 @@ def test_mean_of_n_realisations_spreads_as_one_over_sqrt_n(base):
     """
     # realisations 0 and 1 come from a passage with realisations = 2, the others one by one
     two = _setup(base, realisations=2)
-    m2 = two.engine.passage
-    singles = []
-    real = m2.realisation
+    m2, eng = two.engine.passage, two.engine
+    singles, seeds_all = [], []
+    real = MultibodyPassage.realisation
 
-    def spy(*args, **kw):
-        singles.append(real(*args, **kw))
-        return singles[-1]
+    def spy(self, *args, **kw):
+        recs, seed, res = real(self, *args, **kw)
+        singles.append(recs)
+        seeds_all.append(seed)
+        return recs, seed, res
 
-    m2.realisation = spy
-    by_x, xs = _by_x(two.sections)
-    recs2 = m2.passes(two.engine, by_x, xs, update_index=0)
-    seeds = list(m2.last_seeds)
-    assert seeds == [MultibodyPassage.realisation_seed(0, 0, r) for r in (0, 1)]
+    monkeypatch.setattr(MultibodyPassage, "realisation", spy)
+    psecs = eng.passage_sections(two.sections)[1]
+    recs2 = m2.passes(eng.inputs, psecs, update_index=0).wheels
+    assert seeds_all == [MultibodyPassage.realisation_seed(0, 0, r) for r in (0, 1)]
     # the passage of an update is exactly its realisations, each weighing 1/2
-    for ix in range(xs.size):
+    for ix in range(len(psecs)):
         assert [wp.y for pair in recs2[ix] for wp in pair] == [
             wp.y for recs in singles for pair in recs[ix] for wp in pair]
         assert all(wp.weight == 0.5 for pair in recs2[ix] for wp in pair)
-    tables = m2._tables(two.engine, by_x, xs)
+    tables = m2.tables(eng.inputs, psecs)
     for r in range(2, M_PASSAGES):
-        singles.append(real(two.engine, tables, xs, 0, r))
-    assert len(set(m2.last_seeds)) == M_PASSAGES
+        m2.realisation(eng.inputs, tables, psecs, 0, r)
+    assert len(set(seeds_all)) == M_PASSAGES
     s = np.array([np.mean([pair[0].y for sec in recs for pair in sec]) * 1e3 for recs in singles])
     sigma1 = float(np.std(s, ddof=1))
     print(f"\nmean lateral displacement of {M_PASSAGES} passages (mm): {np.round(s, 3)}; sigma_1 = {sigma1:.3f} mm")
@@ -198,7 +193,7 @@ def test_irregularity_and_realisations_are_validated_when_read(tmp_path):
     csv = tmp_path / "irr.csv"
     csv.write_text("x_m,left_y_mm,left_z_mm,right_y_mm,right_z_mm\n-200,0.5,0,0.5,0\n200,-0.5,1,-0.5,1\n")
     sc = _scenario(irregularity=str(csv))
-    irr, seed = MultibodyPassage(sc, None).track_irregularity(None, 3, 0)
+    irr, seed = PASSAGE_MODELS.build("multibody", passage_parameters(sc)).track_irregularity(0.0, 100.0, 3, 0)
     assert seed is None and irr[1].shape == (2, 2, 2) and irr[1][0, 0, 0] == pytest.approx(5e-4)
     for over in ({"irregularity": str(csv), "realisations": 2}, {"irregularity": "none", "realisations": 2},
                  {"model": "quasi_static", "realisations": 2}, {"realisations": 0}, {"realisations": 65}):

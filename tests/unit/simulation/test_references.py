@@ -10,7 +10,7 @@ from turnout_wear.simulation.scenario import default_scenario
 def test_references_cover_every_model_family_of_a_multibody_run():
     """summary.json's references: contact, wear and smoothing models, the passage model, the dynamics'
     creep law and the irregularity spectrum, each with at least one entry naming its source."""
-    from turnout_wear.simulation.engine import Models, run_references
+    from turnout_wear.simulation.models import Models, run_references
 
     sc = default_scenario()
     refs = run_references(sc, Models.from_scenario(sc))
@@ -40,7 +40,7 @@ def test_references_cover_every_model_family_of_a_multibody_run():
 def test_no_model_family_of_a_run_has_an_empty_list(overrides):
     """Every model a run uses is cited, the null models and a quasi-static passage included (which runs no
     dynamics, so cites no creep law of it)."""
-    from turnout_wear.simulation.engine import Models, run_references
+    from turnout_wear.simulation.models import Models, run_references
 
     sc = default_scenario().with_overrides(overrides)
     refs = run_references(sc, Models.from_scenario(sc))

@@ -37,6 +37,7 @@ def test_diverging_route_takes_its_design_speed():
         ("[run]\ntonnage_Mt = 'a lot'\n", "run.tonnage_Mt", "number"),
         ("[turnout]\nroute = 'diverge'\n", "turnout.route", "did you mean 'diverging'"),
         ("[contact]\nfriction = 1.5\n", "contact.friction", "<= 1"),
+        ("[dynamics]\nmodel = 'multibdy'\n", "dynamics.model", "unknown passage model 'multibdy'; did you mean 'multibody'"),
         ("[run]\nmax_updates = 2.5\n", "run.max_updates", "whole number"),
         ("not toml [", "<toml>", "TOML"),
     ],
@@ -83,7 +84,7 @@ def test_bad_model_parameters_name_themselves(text, field, fragment):
 
 def test_model_parameters_reach_the_models_and_round_trip():
     """The parameter tables build the models of a run and survive a TOML round trip."""
-    from turnout_wear.simulation.engine import Models
+    from turnout_wear.simulation.models import Models
 
     text = ("[wear]\nmodel = 'archard'\ncoefficients = {k3 = 0.002, v_high = 0.9}\n"
             "[smoothing]\nmethod = 'gaussian'\nparams = {sigma = 3.0}\n"
@@ -101,7 +102,7 @@ def test_wear_coefficient_from_the_scenario_scales_the_wear_work_depth():
     """Wear work: depth = k_w |tau . s| dx per cell, so a scenario's k_w scales the depth exactly."""
     import numpy as np
 
-    from turnout_wear.simulation.engine import Models
+    from turnout_wear.simulation.models import Models
     from turnout_wear.wear.base import CellState
 
     # one sliding cell: traction 2e8 Pa along a slip of 0.01, so |tau . s| = 2e6 J/m^3, over 0.1 mm
@@ -128,7 +129,7 @@ def test_passage_count_is_the_papers():
     """Paper ('Validation'): 30 Mt = 35,295 passages of the 16-car set, simulated as 141,180
     iterations ('Simulation program'), i.e. four unit passes per passage. Mass scaling instead
     (key 0) is the ratio of the train mass to the unit's; the paper's count is 12.9 % more."""
-    from turnout_wear.simulation.engine import unit_passes_per_train
+    from turnout_wear.simulation.models import unit_passes_per_train
     from turnout_wear.vehicle.params import load_train
 
     sc = default_scenario()

@@ -77,7 +77,7 @@ def test_engine_call_is_bit_identical_with_two_workers(monkeypatch):
             c.add(d * 2000.0)
     serial = eng.wear_per_passage(setup.sections, update_index=1)
     eng.workers = 2
-    eng.passage._plain = None  # the new-profile tables are built again, by two processes
+    eng.inputs.route_tables.plain = None  # the new-profile tables are built again, by two processes
     parallel = eng.wear_per_passage(setup.sections, update_index=1)
     assert serial.depth.keys() == parallel.depth.keys()
     worn = 0
@@ -100,15 +100,12 @@ def test_realisations_run_in_parallel_bit_identical():
                                             "dynamics.realisations": 2})
     setup = build_run(sc)
     eng = setup.engine
-    by_x: dict = {}
-    for s in setup.sections:
-        by_x.setdefault(s.x, {})[s.side] = s
-    xs = np.array(sorted(by_x))
+    psecs = eng.passage_sections(setup.sections)[1]
     runs = {}
     for w in (1, 2):
         eng.workers = w
-        recs = eng.passage.passes(eng, by_x, xs, update_index=3)
-        runs[w] = (recs, list(eng.passage.last_seeds))
+        recs = eng.passage.passes(eng.inputs, psecs, update_index=3, map_fn=eng.map)
+        runs[w] = (recs.wheels, list(recs.seeds))
     assert runs[1][1] == runs[2][1] and len(runs[1][1]) == 2 and runs[1][1][0] != runs[1][1][1]
 
     def flat(recs):

@@ -54,8 +54,8 @@ def test_example_reads_back_and_is_flagged_synthetic():
 
 @pytest.fixture(scope="module")
 def new_switch_rail():
-    from turnout_wear.simulation.engine import new_section_profile
     from turnout_wear.simulation.scenario import default_scenario
+    from turnout_wear.simulation.sections import new_section_profile
 
     return new_section_profile(default_scenario(), "straight_4821")
 
