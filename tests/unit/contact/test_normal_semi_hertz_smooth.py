@@ -305,3 +305,18 @@ def test_s1002_centred_wheelset_merges_the_two_gap_minima(s1002):
         assert np.all(pt.x_lead[(pt.y > y2) & (pt.y < 0.0)] > 0.0)  # one connected patch
         yy = y[::4]
         assert np.min(deformed_gap(cp, pt, yy[(yy < yl) | (yy > yr)])) > -0.03 * pt.penetration
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_a_gap_function_cut_at_its_minimum_gives_a_patch(name):
+    """A minimum on the last sample (a gap function cut at a rail component's end, seen on the
+    diverging stock rail): the edge beyond it may lie at most half a sample out, the rest of the patch
+    extends over the gap that exists, and the load is carried (it divided by zero before)."""
+    half = Y[Y <= 1e-12]
+    cp = gap_point(B * half * half, half, B)
+    pt = NORMAL_MODELS.get(name)().solve(cp, N_WHEEL)
+    assert pt.load() == pytest.approx(N_WHEEL, rel=1e-9)
+    sample = half[1] - half[0]
+    loaded = pt.y[pt.x_lead > 0]
+    assert loaded.max() + 0.5 * pt.dy <= half[-1] + 0.5 * sample + 1e-12
+    assert loaded.min() < half[-1] - 2 * sample  # the patch lies on the gap that exists

@@ -459,15 +459,17 @@ def _elastic_edges(ys, h, q, A, eps, y0, wl, wr, d_start, N, kel, ns, sin_t, cos
     ``loose delta0``, 2 not converged, 3 no strip of positive length; ``err`` the largest residual (m).
     """
     n = ys.shape[0]
-    wmax_l = y0 - ys[0]
-    wmax_r = ys[n - 1] - y0
+    wmin = 0.5 * (ys[1] - ys[0])
+    # a minimum on the last sample of a gap function cut at a rail component's end: the edge may lie
+    # half a sample beyond it (the gap is held constant there), never on the minimum itself
+    wmax_l = max(y0 - ys[0], wmin)
+    wmax_r = max(ys[n - 1] - y0, wmin)
     # slope of the gap (one-sided at the ends, central inside)
     dh = np.empty(n)
     dh[0] = (h[1] - h[0]) / (ys[1] - ys[0])
     dh[n - 1] = (h[n - 1] - h[n - 2]) / (ys[n - 1] - ys[n - 2])
     for i in range(1, n - 1):
         dh[i] = (h[i + 1] - h[i - 1]) / (ys[i + 1] - ys[i - 1])
-    wmin = 0.5 * (ys[1] - ys[0])
     wl = min(max(wl, wmin), wmax_l)
     wr = min(max(wr, wmin), wmax_r)
     ml = 0
