@@ -7,6 +7,8 @@ saving needs no display.
 
 from __future__ import annotations
 
+from matplotlib.figure import Figure
+
 
 def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, constrained_layout: bool = False, **kw):
     """A new figure and its axes, like ``matplotlib.pyplot.subplots`` but without pyplot.
@@ -14,14 +16,10 @@ def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, constrained_layout
     ``kw`` goes to :meth:`matplotlib.figure.Figure.subplots` (``sharex``, ``squeeze``, ``gridspec_kw``,
     ``height_ratios``, ...). The figure is released when it is no longer referenced (no ``close``).
     """
-    from matplotlib.figure import Figure
-
     fig = Figure(figsize=figsize, constrained_layout=constrained_layout)
     return fig, fig.subplots(nrows, ncols, **kw)
 
 
 def figure(**kw):
     """A new empty :class:`matplotlib.figure.Figure` (no pyplot)."""
-    from matplotlib.figure import Figure
-
     return Figure(**kw)

@@ -1,6 +1,7 @@
 """Plots of the rigid contact geometry: contact point pairs against the lateral shift (paper Fig. 8).
 
-matplotlib is imported inside the functions (Agg backend), never at import time.
+Figures are :class:`matplotlib.figure.Figure` objects from :func:`turnout_wear.plotting.subplots`: no
+backend is selected and no pyplot state is kept.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 
+from turnout_wear.contact.geometry.kernels import F_ACTIVE, F_GAP, F_UR, F_YW, F_ZR
 from turnout_wear.plotting import subplots
 
 
@@ -32,8 +34,6 @@ def plot_contact_pairs(table, wheelset, section, path, side: str = "right", titl
         Output image file.
     side : {"left", "right"}
     """
-    from turnout_wear.contact.geometry.kernels import F_ACTIVE, F_GAP, F_UR, F_YW, F_ZR
-
     k = 0 if side == "left" else 1
     comps = section.canted(side)
     wheel = wheelset.left if side == "left" else wheelset.wheel

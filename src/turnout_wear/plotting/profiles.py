@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from turnout_wear.plotting import subplots
+
 
 def plot_profiles(profiles, out=None, *, title: str | None = None, show_kinks: bool = True):
     """Draw one or more profiles in the profile frame, in mm, with equal axis scales.
@@ -24,8 +26,6 @@ def plot_profiles(profiles, out=None, *, title: str | None = None, show_kinks: b
     -------
     matplotlib.figure.Figure
     """
-    from turnout_wear.plotting import subplots
-
     items = [profiles] if hasattr(profiles, "kind") else list(profiles)
     fig, ax = subplots(figsize=(8, 4.5), constrained_layout=True)
     for p in items:

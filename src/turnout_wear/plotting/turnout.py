@@ -4,6 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
+from turnout_wear.plotting import subplots
+
 _COLOURS = {"switch rail": "C3", "point rail": "C3", "stock rail": "C0", "wing rail": "C0"}
 
 
@@ -25,8 +29,6 @@ def plot_section(section, out=None, *, title: str | None = None):
     -------
     matplotlib.figure.Figure
     """
-    from turnout_wear.plotting import subplots
-
     fig, ax = subplots(figsize=(8, 4.2), constrained_layout=True)
     _draw(ax, section)
     text = f"{section.route} route, {section.side} side, x = {section.x * 1e3:.0f} mm"
@@ -65,10 +67,6 @@ def plot_switch_panel(
     -------
     matplotlib.figure.Figure
     """
-    import numpy as np
-
-    from turnout_wear.plotting import subplots
-
     rail = turnout.rails(route)["point" if frog else "switch"]
     if xs is None:
         full = rail.top_width >= rail.top_width[-1] - 1e-9
@@ -114,10 +112,6 @@ def plot_carrying(maps: dict, out=None, *, marks: dict | None = None):
     marks : dict, optional
         Route -> {label: x (m)} drawn as vertical lines (measured sections, key sections).
     """
-    import numpy as np
-
-    from turnout_wear.plotting import subplots
-
     fig, axes = subplots(len(maps), 1, figsize=(9, 2.8 * len(maps) + 0.6), constrained_layout=True,
                              squeeze=False)
     im = None

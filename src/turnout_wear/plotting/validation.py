@@ -5,6 +5,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from matplotlib.patches import Rectangle
+
+from turnout_wear.plotting import subplots
+
 
 def plot_validation(report, path: str | Path, dpi: int = 150) -> Path:
     """Draw a :class:`~turnout_wear.validation.validate.ValidationReport` to a PNG file.
@@ -26,10 +30,6 @@ def plot_validation(report, path: str | Path, dpi: int = 150) -> Path:
     Path
         The file written.
     """
-    from matplotlib.patches import Rectangle
-
-    from turnout_wear.plotting import subplots
-
     path = Path(path)
     fig, (ax1, ax2) = subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
     r = report

@@ -17,6 +17,7 @@ from functools import lru_cache
 from importlib import resources
 
 import numpy as np
+from scipy.optimize import least_squares
 
 from turnout_wear.conventions import MM
 from turnout_wear.profiles._arcs import (
@@ -28,6 +29,7 @@ from turnout_wear.profiles._arcs import (
     upper_point,
 )
 from turnout_wear.profiles.model import Profile
+from turnout_wear.profiles.readers import read_profile
 
 #: Names accepted by :func:`builtin_profile`.
 BUILTIN_NAMES = ("LMA", "CHN60", "S1002", "UIC60")
@@ -98,8 +100,6 @@ def _lma_chain(params):
 
 def _lma_solve():
     """Solve the three free tangent abscissae of the LMA chain (least squares on the listed ones)."""
-    from scipy.optimize import least_squares
-
     target = np.asarray(LMA_TANGENT_Y)
 
     def resid(p):
@@ -275,8 +275,6 @@ def s1002() -> Profile:
     ``flange_back_to_taping`` = 0.070 m, ``r0`` = 0.460 m;
     ``spline_sigma`` = 0 (exact file, curvature from an interpolating spline).
     """
-    from turnout_wear.profiles.readers import read_profile
-
     with resources.as_file(_data_file("MBench_S1002_v3.prw")) as path:
         p = read_profile(path)
     meta = dict(
@@ -296,8 +294,6 @@ def uic60() -> Profile:
     The file is already inclined 1:40 toward the track centre (``meta["inclined"] = True``); its
     origin is its highest point, not the crown centre of the un-canted rail.
     """
-    from turnout_wear.profiles.readers import read_profile
-
     with resources.as_file(_data_file("MBench_UIC60_v3.prr")) as path:
         p = read_profile(path)
     meta = dict(p.meta, inclined=True, cant=math.atan(1.0 / 40.0), spline_sigma=_EXACT_FILE_SIGMA)

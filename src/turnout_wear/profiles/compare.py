@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from turnout_wear.profiles.model import Profile
 
@@ -15,8 +16,6 @@ def distance_to_profile(profile: Profile, y, z) -> np.ndarray:
     segment ends at the nearest vertex (always so for polylines sampled finer than their radius of
     curvature). This is the *normal* distance for points off the interior of a segment.
     """
-    from scipy.spatial import cKDTree
-
     q = np.column_stack([np.asarray(y, float).ravel(), np.asarray(z, float).ravel()])
     p = np.column_stack([profile.y, profile.z])
     _, k = cKDTree(p).query(q)

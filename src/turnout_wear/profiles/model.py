@@ -13,6 +13,7 @@ from typing import Any
 
 import numba as nb
 import numpy as np
+from scipy.interpolate import UnivariateSpline
 
 from turnout_wear.errors import ProfileFormatError, UnitError
 
@@ -552,8 +553,6 @@ def _piecewise_splines(s, y, z, kinks, sigma=SPLINE_SIGMA) -> list:
     list of (a, b, spline_y, spline_z)
         Point indices ``a..b`` (inclusive) of the piece and its two splines, in profile order.
     """
-    from scipy.interpolate import UnivariateSpline
-
     n = s.size
     bounds = np.concatenate([[0], np.asarray(kinks, int), [n - 1]])
     out = []

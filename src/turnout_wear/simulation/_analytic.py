@@ -40,8 +40,10 @@ from pathlib import Path
 import numpy as np
 
 from turnout_wear.errors import ScenarioError
+from turnout_wear.profiles import Profile
 from turnout_wear.simulation.loop import PassageWear
 from turnout_wear.simulation.state import ComponentState, SectionState
+from turnout_wear.turnout.design import read_design
 
 #: Reference wear per passage at the peak of a new rail (m).
 R0 = 2e-8
@@ -107,8 +109,6 @@ class AnalyticEngine:
 
 
 def _flat_rail():
-    from turnout_wear.profiles import Profile
-
     y = np.linspace(-0.035, 0.035, 71)
     return Profile(y, np.zeros_like(y), "rail", "flat 70 mm", "analytic test engine")
 
@@ -122,8 +122,6 @@ def _check_turnout(scenario) -> None:
         p = Path(scenario.path).parent / p
     if not p.is_file():
         raise ScenarioError("turnout.name", f"no built-in turnout {name!r} and no such file {p}")
-    from turnout_wear.turnout.design import read_design
-
     read_design(p)  # a design file the real engine could not read fails here too
 
 

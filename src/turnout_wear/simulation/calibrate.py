@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from turnout_wear.errors import ConvergenceError, ScenarioError
+from turnout_wear.simulation.api import run_scenario
 from turnout_wear.simulation.scenario import Scenario, write_scenario
 
 #: Range the sensitivity ``d ln D / d ln f`` is kept within for the secant step (not for the reported
@@ -162,8 +163,6 @@ def fit_coefficient_scale(
     """
     if not target_depth_mm > 0:
         raise ScenarioError("target_depth_mm", f"must be positive, got {target_depth_mm!r}")
-    from turnout_wear.simulation.api import run_scenario
-
     runner = runner or run_scenario
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

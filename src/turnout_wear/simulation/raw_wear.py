@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from turnout_wear.errors import ScenarioError
+from turnout_wear.simulation.engine import build_run
 from turnout_wear.simulation.scenario import Scenario, default_scenario
 from turnout_wear.simulation.state import BASE_STEP
 from turnout_wear.smoothing.curves import WearCurve
@@ -132,8 +133,6 @@ def raw_switch_panel_wear(scenario: Scenario | None = None, *, x_min: float = 0.
     ValueError
         Bad range or sides, or no section in the range.
     """
-    from turnout_wear.simulation.engine import build_run
-
     sides = tuple(sides)
     if not sides or any(s not in SIDES for s in sides):
         raise ValueError(f"sides must be a non-empty subset of {SIDES}, got {sides!r}")

@@ -16,11 +16,16 @@ import math
 import re
 import tomllib
 from pathlib import Path
+from urllib.parse import quote
 
+import jinja2
 import numpy as np
 import xarray as xr
 
 from turnout_wear.plotting import subplots
+from turnout_wear.plotting.report_maps import plot_wear_maps
+from turnout_wear.simulation.results import WEAR_THRESHOLD, section_entries
+from turnout_wear.simulation.scenario import default_scenario
 
 #: Source of :data:`turnout_wear.simulation.study.PAPER_VALUES`, the paper's maximum depths at 30 Mt
 #: (field measurement with MiniProf, traction and traditional model) that the report compares with.
@@ -224,8 +229,6 @@ def read_scenario(run_dir: Path, ds: xr.Dataset) -> dict | None:
 
 
 def _default_values() -> dict:
-    from turnout_wear.simulation.scenario import default_scenario
-
     return default_scenario().to_dict()
 
 
@@ -246,6 +249,8 @@ def scenario_rows(scenario: dict | None, defaults: dict) -> list[dict]:
 def paper_comparison(summary: dict, scenario: dict | None, defaults: dict) -> dict | None:
     """The comparison with the paper when the run reports the paper's section of its route on the
     paper's turnout (CN18); None otherwise. Lists the run's departures from the paper's conditions."""
+    # Imported here: an import cycle, study -> api -> report (study runs scenarios with
+    # api.run_scenario, which writes this report).
     from turnout_wear.simulation.study import PAPER_VALUES
 
     route = summary.get("route")
@@ -337,8 +342,6 @@ def data_files(run_dir: Path) -> list[dict]:
 
 
 def _href(relative: str) -> str:
-    from urllib.parse import quote
-
     return quote(relative)
 
 
@@ -355,8 +358,6 @@ def _img(path: Path, run_dir: Path, alt: str, caption: str = "") -> dict:
 
 
 def _section_block(ds: xr.Dataset, label: str, s: dict, run_dir: Path, fig_dir: Path) -> dict:
-    from turnout_wear.simulation.results import section_entries
-
     entries = section_entries(ds, label)
     paths = plot_section(ds, entries, label, fig_dir)
     mag = section_magnification(ds, entries)
@@ -392,9 +393,6 @@ def _section_block(ds: xr.Dataset, label: str, s: dict, run_dir: Path, fig_dir: 
 
 def report_context(run_dir: Path, ds: xr.Dataset, summary: dict) -> dict:
     """Everything the template shows (formatted strings); writes the figures into ``run_dir/figures``."""
-    from turnout_wear.plotting.report_maps import plot_wear_maps
-    from turnout_wear.simulation.results import WEAR_THRESHOLD
-
     run_dir = Path(run_dir)
     fig_dir = run_dir / "figures"
     fig_dir.mkdir(exist_ok=True)
@@ -456,8 +454,6 @@ def report_context(run_dir: Path, ds: xr.Dataset, summary: dict) -> dict:
 
 def render_report(context: dict) -> str:
     """The HTML of the report from the package's jinja2 template (autoescaped)."""
-    import jinja2
-
     env = jinja2.Environment(loader=jinja2.PackageLoader("turnout_wear.simulation", "templates"),
                              autoescape=True, undefined=jinja2.StrictUndefined, trim_blocks=True,
                              lstrip_blocks=True)

@@ -15,6 +15,7 @@ The NetCDF layout (read back by :mod:`turnout_wear.validation`):
 
 from __future__ import annotations
 
+import datetime
 import json
 import re
 from dataclasses import dataclass
@@ -23,6 +24,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from turnout_wear import __version__
+from turnout_wear.errors import ScenarioError
+from turnout_wear.profiles import Profile
 from turnout_wear.simulation.loop import LoopResult
 
 #: Depth above which a point counts as worn, for wear ranges (m).
@@ -161,10 +165,6 @@ CF_ATTRS = {
 def with_cf_attributes(ds: xr.Dataset) -> xr.Dataset:
     """``ds`` with ``long_name`` and ``units`` on every variable and coordinate, and the global
     ``Conventions``, ``title``, ``source``, ``institution``, ``history`` attributes (CF 1.10)."""
-    import datetime
-
-    from turnout_wear import __version__
-
     for name, (long_name, units) in CF_ATTRS.items():
         if name in ds.variables:
             ds[name].attrs.update({"long_name": long_name, "units": units})
@@ -334,9 +334,6 @@ def worn_profile(results_nc: Path, entry: str, tonnage_Mt: float | None = None):
     ScenarioError
         If the entry or the snapshot does not exist (naming the valid ones).
     """
-    from turnout_wear.errors import ScenarioError
-    from turnout_wear.profiles import Profile
-
     with xr.open_dataset(results_nc, engine="h5netcdf") as ds:
         labels = [str(s) for s in ds["section"].values]
         ids = [str(s) for s in ds["section_id"].values] if "section_id" in ds.variables else []

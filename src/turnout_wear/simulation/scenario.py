@@ -20,8 +20,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import tomli_w
+
+from turnout_wear.contact.normal import NORMAL_MODELS
+from turnout_wear.contact.tangential import TANGENTIAL_MODELS
 from turnout_wear.dynamics.time_step import auto_time_step
 from turnout_wear.errors import ScenarioError
+from turnout_wear.profiles import builtin_profile, read_profile
+from turnout_wear.profiles.builtin import BUILTIN_NAMES
+from turnout_wear.smoothing import SMOOTHERS
+from turnout_wear.turnout.builtin import BUILTIN_TURNOUTS, builtin_design_path
+from turnout_wear.turnout.design import read_design
+from turnout_wear.vehicle.params import builtin_vehicle_path
+from turnout_wear.wear import WEAR_MODELS
 
 
 @dataclass(frozen=True)
@@ -161,25 +172,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
 DESIGN_SPEED_KMH = {"straight": 350.0, "diverging": 80.0}
 
 
+#: The model registries a scenario key may name (``Key.registry``), in the stages upstream of simulation.
+_REGISTRIES = {"normal": NORMAL_MODELS, "tangential": TANGENTIAL_MODELS, "wear": WEAR_MODELS,
+               "smoothing": SMOOTHERS}
+
+
 def _registry(name: str):
-    # Imported lazily: the registries live in the stages upstream of simulation.
-    if name == "normal":
-        from turnout_wear.contact.normal import NORMAL_MODELS
-
-        return NORMAL_MODELS
-    if name == "tangential":
-        from turnout_wear.contact.tangential import TANGENTIAL_MODELS
-
-        return TANGENTIAL_MODELS
-    if name == "wear":
-        from turnout_wear.wear import WEAR_MODELS
-
-        return WEAR_MODELS
-    if name == "smoothing":
-        from turnout_wear.smoothing import SMOOTHERS
-
-        return SMOOTHERS
-    raise KeyError(name)
+    return _REGISTRIES[name]
 
 
 def _short(value: Any) -> str:
@@ -323,9 +322,6 @@ def parse_scenario_dict(data: dict, path: str | None = None) -> Scenario:
 
 def _check_named_files(values: dict, path: str | None) -> None:
     """The turnout and the vehicle parameter set exist (a built-in name or a file), before any work."""
-    from turnout_wear.turnout.builtin import BUILTIN_TURNOUTS
-    from turnout_wear.vehicle.params import builtin_vehicle_path
-
     t = values["turnout"]["name"]
     if t not in BUILTIN_TURNOUTS and not _is_file(t):
         hint = difflib.get_close_matches(t, list(BUILTIN_TURNOUTS), n=1)
@@ -346,8 +342,6 @@ def _check_named_files(values: dict, path: str | None) -> None:
 
 def wheel_profile_path(spec: str, scenario_path: str | None) -> Path | None:
     """The file a ``vehicle.wheel`` or ``turnout.rail`` value names (None for a built-in profile name)."""
-    from turnout_wear.profiles.builtin import BUILTIN_NAMES
-
     if spec in BUILTIN_NAMES:
         return None
     p = Path(spec)
@@ -359,8 +353,6 @@ def wheel_profile_path(spec: str, scenario_path: str | None) -> Path | None:
 def _check_profile_key(values: dict, field: str, kind: str, path: str | None) -> None:
     """The profile a key names (``vehicle.wheel``, ``turnout.rail``) exists and reads as a ``kind``
     profile (a bad file is a ProfileFormatError naming it and its line), before any work starts."""
-    from turnout_wear.profiles import builtin_profile, read_profile
-
     section, _, key = field.partition(".")
     spec = values[section][key]
     if kind == "rail" and spec == "":
@@ -386,8 +378,6 @@ def _check_wheel(values: dict, path: str | None) -> None:
 
 def load_wheel(scenario) -> object:
     """The scenario's wheel :class:`~turnout_wear.profiles.Profile` (``vehicle.wheel``)."""
-    from turnout_wear.profiles import builtin_profile, read_profile
-
     p = wheel_profile_path(scenario["vehicle.wheel"], scenario.path)
     return builtin_profile(scenario["vehicle.wheel"]) if p is None else read_profile(p, kind="wheel")
 
@@ -395,8 +385,6 @@ def load_wheel(scenario) -> object:
 def load_rail(scenario) -> object | None:
     """The scenario's rail :class:`~turnout_wear.profiles.Profile` (``turnout.rail``), None for the
     turnout design's own rails."""
-    from turnout_wear.profiles import builtin_profile, read_profile
-
     spec = scenario["turnout.rail"]
     if spec == "":
         return None
@@ -547,9 +535,6 @@ def _check_report_sections(values: dict, path: str | None) -> None:
     names = values["turnout"]["report_sections"]
     if not names:
         return
-    from turnout_wear.turnout.builtin import BUILTIN_TURNOUTS, builtin_design_path
-    from turnout_wear.turnout.design import read_design
-
     t = values["turnout"]["name"]
     try:
         design = read_design(builtin_design_path(t) if t in BUILTIN_TURNOUTS else t)
@@ -684,8 +669,6 @@ def default_scenario() -> Scenario:
 
 
 def _toml_value(value: Any) -> str:
-    import tomli_w
-
     if isinstance(value, dict):  # an inline table keeps the key inside its section
         return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + "}"
 

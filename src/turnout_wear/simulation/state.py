@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from turnout_wear.profiles import Profile
+from turnout_wear.profiles.model import _first_self_intersection
 
 #: Arc-length step of the base grid (m).
 BASE_STEP = 1e-4
@@ -80,8 +81,6 @@ def untangle(y: np.ndarray, z: np.ndarray, max_iter: int = 200) -> tuple[np.ndar
     at the crossing of its two segments and each spike (a segment doubling back by more than 170
     degrees) loses its tip.
     """
-    from turnout_wear.profiles.model import _first_self_intersection
-
     y, z = np.asarray(y, float), np.asarray(z, float)
     cos_lim = np.cos(np.radians(170.0))
     for _ in range(max_iter):

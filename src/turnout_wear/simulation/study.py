@@ -8,10 +8,17 @@ traction / traditional, next to the paper's field measurement and model values.
 
 from __future__ import annotations
 
+import json
+import math
 from collections.abc import Callable
 from pathlib import Path
 
-from turnout_wear.simulation.scenario import Scenario, default_scenario
+import numpy as np
+from scipy import stats
+
+from turnout_wear.simulation.api import run_scenario
+from turnout_wear.simulation.loop import has_checkpoint
+from turnout_wear.simulation.scenario import Scenario, default_scenario, load_scenario
 from turnout_wear.tables import write_csv
 
 #: The paper's figures at 30 Mt (maximum wear depth, mm): field measurement and its two models.
@@ -63,8 +70,6 @@ def case_dir(route: str, model: str, scale: float, seed: int) -> str:
 
 def ensemble_stats(values) -> tuple[float, float]:
     """Mean and sample standard deviation (0 for one value) of the seeds' results."""
-    import numpy as np
-
     v = np.asarray(values, float)
     return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else 0.0
 
@@ -77,11 +82,6 @@ def ratio_with_uncertainty(a, b) -> tuple[float, float, float]:
     (:func:`scipy.stats.ttest_ind` with ``equal_var=False``) asks whether the two means differ
     (``nan`` with fewer than two seeds on either side, or no spread at all).
     """
-    import math
-
-    import numpy as np
-    from scipy import stats
-
     a, b = np.asarray(a, float), np.asarray(b, float)
     ma, mb = a.mean(), b.mean()
     r = ma / mb if mb > 0 else math.nan
@@ -102,8 +102,6 @@ def run_study(out_dir: str | Path, base: Scenario | None = None, force: bool = F
     with the standard deviation over the seeds, and the traction model's row the ratio traction /
     traditional with its standard error and whether the difference is significant (Welch, p < 0.05).
     """
-    from turnout_wear.simulation.api import run_scenario
-
     runner = runner or run_scenario
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -174,11 +172,6 @@ def _band_of_named(section_summary: dict):
 
 def _run_or_reuse(runner, sc: Scenario, run_dir: Path, force: bool, progress):
     """Run one case, or reuse a finished run of the same scenario, or resume an interrupted one."""
-    import json
-
-    from turnout_wear.simulation.loop import has_checkpoint
-    from turnout_wear.simulation.scenario import load_scenario
-
     if not force and (run_dir / "scenario.toml").exists():
         same = load_scenario(run_dir / "scenario.toml").values == sc.values
         if same and (run_dir / "summary.json").exists():

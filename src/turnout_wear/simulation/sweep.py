@@ -36,6 +36,8 @@ output against each key come from :func:`turnout_wear.plotting.sweep.plot_sweep`
 from __future__ import annotations
 
 import copy
+import csv
+import difflib
 import hashlib
 import importlib
 import json
@@ -47,15 +49,21 @@ import threading
 import tomllib
 import traceback
 from collections.abc import Callable
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from itertools import product
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import xarray as xr
+from distributed import Client, LocalCluster, as_completed
 from distributed.diagnostics.plugin import WorkerPlugin
 
+from turnout_wear import __version__
 from turnout_wear.errors import RunExistsError, ScenarioError
+from turnout_wear.simulation.api import CHECKPOINT, run_scenario
+from turnout_wear.simulation.loop import has_checkpoint
 from turnout_wear.simulation.scenario import SCHEMA, Scenario, load_scenario, parse_scenario_dict
 
 log = logging.getLogger(__name__)
@@ -123,8 +131,6 @@ def _flatten(table: dict, prefix: str = "") -> dict[str, Any]:
 
 
 def _check_key(dotted: str, where: str, path: str | None) -> None:
-    import difflib
-
     section, _, key = dotted.partition(".")
     valid = [f"{s}.{k}" for s, keys in SCHEMA.items() for k in keys]
     if section in SCHEMA and key in SCHEMA[section]:
@@ -363,8 +369,6 @@ def run_case(case_id: str, scenario: Scenario, case_dir: str, action: str, engin
     checkpoint). Returns ``{"id", "status": "complete" | "failed", "summary" | "error"}``; a failure
     also writes ``error.txt`` (the traceback) and ``run.json`` with status ``failed``.
     """
-    from turnout_wear.simulation.api import run_scenario
-
     d = Path(case_dir)
     # one case at a time per process: workers with several threads stay safe (pyplot is not thread-safe);
     # one process per case too (workers=1): the sweep's workers already share the cores
@@ -412,9 +416,6 @@ def plan_cases(sweep: Sweep, out: Path, force: bool = False) -> dict[str, str]:
     RunExistsError
         A case directory holds a finished or interrupted run of another scenario and ``force`` is off.
     """
-    from turnout_wear.simulation.api import CHECKPOINT
-    from turnout_wear.simulation.loop import has_checkpoint
-
     plan, conflicts = {}, []
     for case in sweep.cases:
         d = out / "cases" / case.id
@@ -467,8 +468,6 @@ class SweepOutcome:
 
 
 def _write_manifest(sweep: Sweep, out: Path) -> None:
-    from turnout_wear import __version__
-
     if sweep.text:
         (out / "sweep.toml").write_text(sweep.text, encoding="utf-8")
     manifest = {
@@ -480,8 +479,6 @@ def _write_manifest(sweep: Sweep, out: Path) -> None:
 
 
 def _open_client(scheduler: str | None, n_workers: int | None, n_cases: int, stack):
-    from distributed import Client, LocalCluster
-
     if scheduler:
         try:
             return stack.enter_context(Client(scheduler, timeout="30s"))
@@ -497,10 +494,6 @@ def _open_client(scheduler: str | None, n_workers: int | None, n_cases: int, sta
 
 
 def _execute(sweep, out, plan, client, scheduler, n_workers, engine_factory, progress, records) -> None:
-    from contextlib import ExitStack
-
-    from distributed import as_completed
-
     todo = [c for c in sweep.cases if plan[c.id] != "skip"]
     if not todo:
         return
@@ -612,8 +605,6 @@ def combine(sweep: Sweep, summaries: dict[str, dict], records: dict[str, dict]):
     ``interval_start_Mt`` and ``interval_end_Mt``; ``tonnage_Mt``, ``n_updates``, ``run_time_s``,
     ``case_id``, ``status``, ``error`` per case.
     """
-    import xarray as xr
-
     if sweep.mode == "grid":
         dims = list(sweep.keys)
         shape = tuple(len(sweep.axes[k]) for k in dims)
@@ -695,8 +686,6 @@ def _fmt(v: Any) -> str:
 
 def write_csv(ds, sweep_keys: list[str], path: Path) -> Path:
     """``sweep.csv``: one row per case and section (one row with the error for a failed case)."""
-    import csv
-
     stacked = ds if "case" in ds.dims else ds.stack(case=sweep_keys)
     n_int = ds.sizes["interval"]
     labels: list[str] = []

@@ -23,10 +23,14 @@ from pathlib import Path
 
 import numpy as np
 
+from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
 from turnout_wear.contact.normal import NORMAL_MODELS, split_load
 from turnout_wear.contact.tangential import TANGENTIAL_MODELS
 from turnout_wear.conventions import E_STEEL, NU_STEEL
+from turnout_wear.plotting import subplots
+from turnout_wear.profiles import builtin_profile
 from turnout_wear.tables import write_csv
+from turnout_wear.turnout.builtin import builtin_turnout
 
 #: Table 1 rows: label -> (normal model, its parameters). ``kik_piotrowski`` is the default
 #: (Hertz-consistent) variant; the published constant ``epsilon = 0.55`` is an extra row.
@@ -66,10 +70,6 @@ class CompareSetup:
 
 
 def _geometry(setup: CompareSetup):
-    from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry
-    from turnout_wear.profiles import builtin_profile
-    from turnout_wear.turnout.builtin import builtin_turnout
-
     tu = builtin_turnout(setup.turnout)
     sec = tu.section_at_top_width(setup.top_width)
     wheel = builtin_profile(setup.wheel)
@@ -83,8 +83,6 @@ def _geometry(setup: CompareSetup):
 def _points(ws, ts, sec, yw: float):
     """Contact points of the wheel on the switch-rail side; positive ``yw`` moves the wheelset toward
     that side (track ``y = -yw`` for a right-side switch rail, since track ``y`` is positive to the left)."""
-    from turnout_wear.contact.geometry import contact_points
-
     y = -yw if sec.side == "right" else yw
     wc = contact_points(ws, ts, y)
     return wc.side(sec.side), wc.message
@@ -175,8 +173,6 @@ def _markdown(table: list[dict], curves: list[dict], setup: CompareSetup) -> str
 
 
 def _plot(curves: list[dict], path: Path, yw_mm: float) -> None:
-    from turnout_wear.plotting import subplots
-
     fig, axes = subplots(1, 3, figsize=(13, 4))
     for ax, kind, comp, xl in ((axes[0], "long", "Fx_N", "xi (-)"), (axes[1], "lat", "Fy_N", "eta (-)"),
                                (axes[2], "spin", "Fy_N", "phi (rad/m)")):

@@ -49,6 +49,8 @@ from pathlib import Path
 import numpy as np
 
 from turnout_wear.conventions import MM
+from turnout_wear.plotting import subplots
+from turnout_wear.smoothing.adaptive import AdaptiveTurnoutPaper
 from turnout_wear.smoothing.base import make_smoother
 from turnout_wear.smoothing.curves import WearCurve
 from turnout_wear.smoothing.vondrak import vondrak_measures
@@ -99,8 +101,6 @@ def equal_width_params(window: float, dx: float) -> dict[str, dict]:
     ValueError
         ``window`` or ``dx`` not positive, or ``window`` shorter than 3 samples.
     """
-    from turnout_wear.smoothing.adaptive import AdaptiveTurnoutPaper
-
     if not (math.isfinite(window) and window > 0 and math.isfinite(dx) and dx > 0):
         raise ValueError(f"window and dx must be positive, got window={window!r}, dx={dx!r}")
     n = window / dx
@@ -282,8 +282,6 @@ def markdown(res: SmoothingComparison, curves, meta: dict) -> str:
 
 
 def _plot(path: Path, res: SmoothingComparison, curves) -> None:
-    from turnout_wear.plotting import subplots
-
     c = max(curves, key=lambda c: float(np.max(c.depth)))
     u = np.asarray(c.depth, float)
     nz = np.flatnonzero(u > 0)

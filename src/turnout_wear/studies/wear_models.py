@@ -53,10 +53,21 @@ from pathlib import Path
 
 import numpy as np
 
+from turnout_wear.contact.geometry import WheelsetGeometry, contact_points
+from turnout_wear.contact.geometry.tables import turnout_section
+from turnout_wear.contact.mechanics import normal_patch, solve_point
+from turnout_wear.contact.normal import NORMAL_MODELS, split_load
+from turnout_wear.contact.tangential import TANGENTIAL_MODELS
 from turnout_wear.conventions import E_STEEL, KMH, MM, NU_STEEL
+from turnout_wear.dynamics.routes import route_setup
+from turnout_wear.dynamics.simulate import section_contact_arrays, simulate
 from turnout_wear.errors import TurnoutWearError
+from turnout_wear.plotting import figure
+from turnout_wear.profiles import builtin_profile
 from turnout_wear.tables import write_csv
-from turnout_wear.wear.base import RAIL_U71MN, PatchWear, patch_wear
+from turnout_wear.turnout import builtin_turnout
+from turnout_wear.vehicle.params import load_train
+from turnout_wear.wear.base import RAIL_U71MN, PatchWear, cell_state, patch_wear, sliding_mask
 from turnout_wear.wear.models import make_wear_model
 
 #: The four models of the paper's Table 2, Archard first (the reference of the ratios).
@@ -210,8 +221,6 @@ def _machined_index(section) -> int:
 def paper_section(case: PaperCase, turnout=None):
     """The section of the case: the guided side where the switch rail of ``case.route`` has
     ``case.top_width`` (``turnout.section_at_top_width``)."""
-    from turnout_wear.turnout import builtin_turnout
-
     turnout = turnout or builtin_turnout(case.turnout)
     try:
         section = turnout.section_at_top_width(case.top_width, route=case.route)
@@ -245,11 +254,6 @@ def switch_rail_point(case: PaperCase, turnout, section) -> CasePoint:
     PaperCaseError
         No contact, or the most loaded point is not on the switch rail.
     """
-    from turnout_wear.contact.geometry import WheelsetGeometry, contact_points
-    from turnout_wear.contact.geometry.tables import turnout_section
-    from turnout_wear.contact.normal import split_load
-    from turnout_wear.profiles import builtin_profile
-
     k = _machined_index(section)
     ws = WheelsetGeometry(builtin_profile(case.wheel))
     ts = turnout_section(turnout, section.x, case.route)
@@ -286,10 +290,6 @@ def dynamics_creepages(case: PaperCase, section) -> Creepages:
     PaperCaseError
         No wheelset's guided wheel touches the switch rail at the section.
     """
-    from turnout_wear.dynamics.routes import route_setup
-    from turnout_wear.dynamics.simulate import section_contact_arrays, simulate
-    from turnout_wear.vehicle.params import load_train
-
     train = load_train(case.vehicle)
     setup = route_setup(case.route, turnout=case.turnout)
     x_front = setup.x_start - 10.0
@@ -378,8 +378,6 @@ def _best_time(fn, repeats: int, calls: int) -> float:
 def model_wear(name: str, solution, speed: float, repeats: int = 7, calls: int = 50) -> ModelWear:
     """Wear of model ``name`` on ``solution`` (a PatchSolution), timed (best of ``repeats`` x ``calls``):
     the whole ``patch_wear`` call and the wear law alone."""
-    from turnout_wear.wear.base import cell_state
-
     model = make_wear_model(name)
     wear = patch_wear(model, solution.patch, solution.forces, speed, RAIL_U71MN)  # also the warm-up
     full = _best_time(lambda: patch_wear(model, solution.patch, solution.forces, speed, RAIL_U71MN), repeats, calls)
@@ -405,8 +403,6 @@ class Table2:
 
 def differences(creep: Creepages, solution, results: list[ModelWear], speed: float) -> list[str]:
     """What still differs from the paper, and why, with the case's own numbers."""
-    from turnout_wear.wear.base import cell_state, sliding_mask
-
     cells = cell_state(solution.patch, solution.forces, speed)
     mask = sliding_mask(solution.patch, solution.forces)
     tga = float(cells.friction_per_length[mask].max()) / 1e6 if mask.any() else 0.0
@@ -439,11 +435,6 @@ def differences(creep: Creepages, solution, results: list[ModelWear], speed: flo
 
 def compute_table2(case: PaperCase | None = None, turnout=None) -> Table2:
     """Compute the case (see the module docstring); no files written."""
-    from turnout_wear.contact.mechanics import normal_patch, solve_point
-    from turnout_wear.contact.normal import NORMAL_MODELS
-    from turnout_wear.contact.tangential import TANGENTIAL_MODELS
-    from turnout_wear.turnout import builtin_turnout
-
     case = case or PaperCase()
     turnout = turnout or builtin_turnout(case.turnout)
     section = paper_section(case, turnout)
@@ -601,8 +592,6 @@ def _write_strips(path: Path, t: Table2) -> None:
 
 
 def _plot(path: Path, t: Table2) -> None:
-    from turnout_wear.plotting import figure
-
     patch = t.solution.patch
     x = patch.x / MM
     y = np.broadcast_to(patch.y[:, None], x.shape) / MM

@@ -64,7 +64,7 @@ from pathlib import Path
 
 import numpy as np
 
-from turnout_wear.errors import ScenarioError
+from turnout_wear.errors import ProfileFormatError, ScenarioError
 from turnout_wear.profiles import Profile
 from turnout_wear.turnout.route import LeadCurve
 
@@ -218,8 +218,6 @@ class _Reader:
 
 def read_section_file(path: Path, name: str = "") -> Profile:
     """Read a machined-rail section file (mm, two columns y, z) into a rail :class:`Profile` (m)."""
-    from turnout_wear.errors import ProfileFormatError
-
     rows: list[tuple[float, float]] = []
     with open(path, encoding="utf-8") as fh:
         for lineno, line in enumerate(fh, start=1):

@@ -26,8 +26,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import least_squares
+from scipy.spatial import cKDTree
 
-from turnout_wear.profiles import Profile
+from turnout_wear.profiles import Profile, read_profile
 
 #: Default depth below the crown top below which the new profile is taken as unworn (m), for the
 #: automatic reference regions: 20 mm, below the gauge point (14 mm) and the flange contact band.
@@ -140,8 +142,6 @@ class _NearDistance:
     polyline (the reference points of an alignment)."""
 
     def __init__(self, profile: Profile, k: int = 6):
-        from scipy.spatial import cKDTree
-
         self.p = np.column_stack([profile.y, profile.z])
         self.tree = cKDTree(self.p)
         self.k = min(k, self.p.shape[0])
@@ -284,8 +284,6 @@ def align_profile(
         a shift undetermined (e.g. a flat reference fixes no ``dy``), the fit leaves an RMS residual
         above ``max_rms``, or the profiles are not rails.
     """
-    from scipy.optimize import least_squares
-
     if measured.kind != "rail" or new.kind != "rail":
         raise ValueError("measured and new must be rail profiles")
     boxes = tuple(automatic_regions(new, reference_depth) if regions is None else regions)
@@ -502,8 +500,6 @@ def measured_wear_depth(
         If the alignment fails or no point of the contact surface is covered by the measurement.
     """
     if not isinstance(measured, Profile):
-        from turnout_wear.profiles import read_profile
-
         measured = read_profile(measured, kind="rail")
     mw = measured_wear(measured, new, regions, reference_depth=reference_depth)
     d = mw.depth[surface_indices(new)]

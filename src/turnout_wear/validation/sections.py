@@ -20,6 +20,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 #: Most labels an unknown-section message spells out in full; beyond it, the reported entries, the
 #: nearest labels and the way to list them all.
@@ -157,8 +158,6 @@ def read_run_info(run: str | Path) -> RunInfo:
     ValueError
         If the file is not a turnout-wear results file.
     """
-    import xarray as xr
-
     path = results_path(run)
     try:
         ds = xr.open_dataset(path, engine="h5netcdf")

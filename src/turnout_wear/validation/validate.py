@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from turnout_wear.profiles import Profile
 from turnout_wear.validation.align import REFERENCE_DEPTH, Alignment, Box, measured_wear, surface_indices
@@ -106,8 +107,6 @@ def load_section(results_path: str | Path, section: str, tonnage_Mt: float | Non
         If the file lacks a variable of the contract, the section or the tonnage is not in it, or the
         new profile has too few points.
     """
-    import xarray as xr
-
     path = Path(results_path)
     if not path.is_file():
         raise FileNotFoundError(f"results file not found: {path}")

@@ -41,9 +41,11 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from turnout_wear.contact.exact.solver import Grid, NormalSolution, solve_normal
 from turnout_wear.contact.normal.base import NORMAL_MODELS
+from turnout_wear.contact.normal.hertz import _check_material, _check_positive, hertz
 from turnout_wear.contact.normal.semi_hertz import _gap_of as semi_hertz_gap
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
 from turnout_wear.conventions import E_STEEL, NU_STEEL
@@ -86,8 +88,6 @@ def _spline(y: np.ndarray, h: np.ndarray):
     """Cubic spline through the gap samples: a piecewise-linear gap would carry a saw-tooth of the sample
     spacing, which the exact theory resolves as roughness (about 1 % in the peak pressure for 0.1 mm
     samples of a 3 mm wide patch); the spline reproduces a quadratic gap exactly."""
-    from scipy.interpolate import CubicSpline
-
     return CubicSpline(y, h)
 
 
@@ -213,8 +213,6 @@ class KalkerExactNormal:
     def solve_grid(self, cp: ContactPoint, N: float, E: float = E_STEEL, nu: float = NU_STEEL, *,
                    ns: int = 40, nx: int = 40) -> NormalSolution:
         """The grid solution (pressure, approach, grid) behind :meth:`solve`."""
-        from turnout_wear.contact.normal.hertz import _check_material, _check_positive, hertz
-
         N = _check_positive("N", N)
         _check_material(E, nu)
         if not (0.0 <= float(nu) < 0.5):

@@ -32,8 +32,9 @@ import numba as nb
 import numpy as np
 
 from turnout_wear.contact.geometry import kernels as kn
+from turnout_wear.contact.geometry.kernels import rail_envelope
 from turnout_wear.contact.geometry.search import PROMINENCE, prepared, roll_height
-from turnout_wear.contact.geometry.tables import _SLOT_FIELDS, DEFAULT_Y, StackedTables
+from turnout_wear.contact.geometry.tables import _SLOT_FIELDS, DEFAULT_Y, StackedTables, turnout_section
 from turnout_wear.contact.geometry.wheelset import (
     WHEEL_STEP,
     TrackSection,
@@ -105,8 +106,6 @@ def flange_split(wheel, angle: float = FLANGE_ZONE_ANGLE) -> float:
 def _component_rails(section: TrackSection, side: str, grid_u0: float, h: float, n: int):
     """Envelope arrays of every component of one side alone on the side's ``u`` grid, and the lateral
     crown position of each (distance of its highest point from the track centre, m)."""
-    from turnout_wear.contact.geometry.kernels import rail_envelope
-
     comps = section.canted(side)
     raw = section.components(side)
     grid = grid_u0 + h * np.arange(n)
@@ -413,8 +412,6 @@ def component_turnout_tables(turnout, route: str, wheelset: WheelsetGeometry, x,
                              ) -> ComponentStackedTables:
     """Component tables at section positions ``x`` (m) of a turnout route (sections from
     :func:`~.tables.turnout_section`)."""
-    from turnout_wear.contact.geometry.tables import turnout_section
-
     xs = np.asarray(x, float)
     tabs = [component_table(wheelset, turnout_section(turnout, float(xx), route), y, **kw) for xx in xs]
     return stack_components(xs, tabs)
@@ -538,8 +535,6 @@ def component_route_tables(turnout, route: str, wheelset: WheelsetGeometry, x, y
     """Component tables along a turnout route at positions ``x`` (m), refined where the geometry
     changes fast (switch and frog transfer zones, see :func:`refined_positions`). ``map_fn(make,
     positions)`` may compute the tables of a list of positions (e.g. in parallel), in order."""
-    from turnout_wear.contact.geometry.tables import turnout_section
-
     def make(xx):
         return component_table(wheelset, turnout_section(turnout, float(xx), route), y, **kw)
 

@@ -24,6 +24,7 @@ from functools import cached_property
 
 import numpy as np
 
+from turnout_wear.contact.geometry.kernels import pack, rail_envelope
 from turnout_wear.conventions import GAUGE, GAUGE_POINT_DEPTH, RAIL_CANT_1_40
 from turnout_wear.profiles.model import Profile
 
@@ -346,8 +347,6 @@ def prepare_rail(section: TrackSection, side: str) -> PreparedRail:
     surface between the grid nodes carries no chord sag of the file's points (see
     :func:`prepare_wheel`).
     """
-    from turnout_wear.contact.geometry.kernels import rail_envelope
-
     comps = section.canted(side)
     raw = section.components(side)
     u_min = min(float(p.y.min()) for p in comps)
@@ -386,8 +385,6 @@ class Prepared:
     @cached_property
     def packed(self):
         """Arrays in the order the kernels take them."""
-        from turnout_wear.contact.geometry.kernels import pack
-
         return pack(self)
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 import numpy as np
@@ -47,8 +47,6 @@ class HertzNormal:
 
 
 def _with_rail(pt: ContactPatch, cp: ContactPoint) -> ContactPatch:
-    from dataclasses import replace
-
     return replace(pt, s_rail=cp.s_rail + pt.y, y_rail=cp.y_rail + pt.y * math.cos(cp.angle),
                    rail_index=cp.rail_index)
 
