@@ -690,10 +690,7 @@ def scenario_to_toml(scenario: Scenario, comments: bool = True) -> str:
                 if spec.choices:
                     extra = f" ({' | '.join(spec.choices)})"
                 elif spec.registry:
-                    try:
-                        extra = f" ({' | '.join(_registry(spec.registry).names())})"
-                    except ImportError:
-                        extra = ""
+                    extra = f" ({' | '.join(_registry(spec.registry).names())})"
                 lines.append(f"# {spec.help}{extra}")
             lines.append(f"{key} = {_toml_value(scenario.values[section][key])}")
         lines.append("")

@@ -320,27 +320,30 @@ def warm_up_worker(engine_factory=None) -> str:
     """Warm the numba caches of the engine in this process, once per process and engine module.
 
     Calls ``warm_up()`` of the engine's module (:data:`DEFAULT_ENGINE_MODULE` for the real engine) when
-    it has one; when the module or the function does not exist this is a documented no-op (the first
-    case then compiles or loads the numba caches itself). Returns what was done.
+    it has one; a module without ``warm_up()`` is a documented no-op (the first case then compiles or
+    loads the numba caches itself). Returns what was done.
+
+    Raises
+    ------
+    ScenarioError
+        A ``"module:attribute"`` engine given by name (``--engine``) cannot be loaded in this process.
     """
     module = _engine_module(engine_factory)
     if module in _WARMED:
         return _WARMED[module]
-    try:
-        mod = importlib.import_module(module)
-    except ImportError:
-        result = f"no-op: {module} is not importable"
+    if isinstance(engine_factory, str):
+        resolve_engine_factory(engine_factory)  # a name the user gave that does not load: ScenarioError
+    mod = importlib.import_module(module)
+    fn = getattr(mod, "warm_up", None)
+    if callable(fn):
+        try:
+            fn()
+            result = f"{module}.warm_up() called"
+        except Exception as exc:  # a failed warm-up must not take the worker down
+            log.warning("warm-up of %s failed: %s", module, exc)
+            result = f"{module}.warm_up() failed: {exc}"
     else:
-        fn = getattr(mod, "warm_up", None)
-        if callable(fn):
-            try:
-                fn()
-                result = f"{module}.warm_up() called"
-            except Exception as exc:  # a failed warm-up must not take the worker down
-                log.warning("warm-up of %s failed: %s", module, exc)
-                result = f"{module}.warm_up() failed: {exc}"
-        else:
-            result = f"no-op: {module} has no warm_up()"
+        result = f"no-op: {module} has no warm_up()"
     _WARMED[module] = result
     return result
 
@@ -359,7 +362,10 @@ class WarmUpPlugin(WorkerPlugin):
         self.engine_factory = engine_factory
 
     def setup(self, worker):
-        warm_up_worker(self.engine_factory)
+        try:
+            warm_up_worker(self.engine_factory)
+        except ScenarioError as exc:  # the engine does not load here: every case on this worker says so
+            log.warning("warm-up: %s", exc)
 
 
 def run_case(case_id: str, scenario: Scenario, case_dir: str, action: str, engine_factory=None) -> dict:

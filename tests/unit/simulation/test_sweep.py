@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from turnout_wear.errors import RunExistsError, ScenarioError
-from turnout_wear.simulation.sweep import combine, load_sweep, parse_sweep, plan_cases, write_csv
+from turnout_wear.simulation.sweep import (
+    combine,
+    load_sweep,
+    parse_sweep,
+    plan_cases,
+    warm_up_worker,
+    write_csv,
+)
 
 GRID = """
 [sweep]
@@ -149,3 +156,9 @@ def test_sweep_command_refuses_a_bad_key_before_starting_a_cluster(tmp_path):
     assert "contact.fricton" in res.stderr and "did you mean contact.friction" in res.stderr
     assert not (tmp_path / "out").exists()
     assert res.returncode == 2
+
+
+def test_warm_up_of_an_engine_named_by_the_user_that_does_not_load_is_a_typed_error():
+    """Not a silent no-op: the name given with --engine does not import (say, on a remote worker)."""
+    with pytest.raises(ScenarioError, match="--engine.*no_such_engine_module"):
+        warm_up_worker("no_such_engine_module:build_run")
