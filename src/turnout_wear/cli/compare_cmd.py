@@ -15,7 +15,12 @@ from pathlib import Path
 
 import click
 
+from turnout_wear.cli.contact_mech_cmd import COMPARE_COMMANDS
 from turnout_wear.conventions import KMH, MM
+
+# The stage modules (studies, simulation, turnout) are imported inside the commands, not here: each costs
+# 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib), which every `turnout-wear --help` would
+# pay.
 
 
 @click.group("compare")
@@ -187,8 +192,6 @@ def smoothing(out: Path, scenario_path, window_mm: float, x_min_m: float, x_max_
 
 def _attach_contact_comparison() -> None:
     # `compare contact` lives with the contact-mechanics commands
-    from turnout_wear.cli.contact_mech_cmd import COMPARE_COMMANDS
-
     for command in COMPARE_COMMANDS:
         compare.add_command(command)
 

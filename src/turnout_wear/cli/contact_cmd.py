@@ -16,6 +16,13 @@ from pathlib import Path
 import click
 import numpy as np
 
+from turnout_wear.cli import contact_mech_cmd
+from turnout_wear.conventions import GAUGE, RAIL_CANT_1_40
+
+# The stage modules (profiles, contact.geometry, turnout, plotting) are imported inside the commands, not
+# here: each costs 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib), which every `turnout-wear
+# --help` would pay.
+
 _FRAME_HELP = (
     "y_wheel_mm / y_rail_mm are in each profile's own frame (conventions.py): y positive toward the "
     "field side, wheel origin at the taping line, rail origin the profile's own origin before any cant "
@@ -76,7 +83,6 @@ def _parse_cant(text: str | None):
 
 def _setup(wheel, rail, gauge_mm, flange_back_mm, r0_mm, cant):
     from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry
-    from turnout_wear.conventions import GAUGE, RAIL_CANT_1_40
 
     w = _load(wheel, "wheel")
     r = _load(rail, "rail")
@@ -336,15 +342,9 @@ def _fields_from(st, i):
     return f
 
 
-try:  # the mechanics helper's commands (hertz, creep, solve) join this group
-    from turnout_wear.cli import contact_mech_cmd
-except ModuleNotFoundError as _exc:  # pragma: no cover - only while that module does not exist yet
-    if _exc.name != "turnout_wear.cli.contact_mech_cmd":
-        raise
-    contact_mech_cmd = None
-if contact_mech_cmd is not None:
-    for _c in contact_mech_cmd.COMMANDS:
-        contact.add_command(_c)
+# the mechanics helper's commands (hertz, creep, solve) join this group
+for _c in contact_mech_cmd.COMMANDS:
+    contact.add_command(_c)
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(contact())

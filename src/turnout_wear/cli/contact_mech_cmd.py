@@ -13,6 +13,10 @@ import math
 
 import click
 
+# The stage modules (profiles, contact, studies) are imported inside the commands, not here: each costs
+# 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib), which every `turnout-wear --help` would
+# pay.
+
 E_DEFAULT_GPA = 206.0
 NU_DEFAULT = 0.3
 

@@ -5,8 +5,17 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
+import numpy as np
 
+from turnout_wear.dynamics.irregularity import SPECTRA, read_irregularity, synthesise
 from turnout_wear.dynamics.time_step import auto_time_step
+from turnout_wear.errors import ScenarioError
+from turnout_wear.simulation.workers import check_workers, fork_map
+from turnout_wear.vehicle.params import load_train
+
+# The stage modules (dynamics.routes, dynamics.simulate, plotting) are imported inside the commands, not
+# here: each costs 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib), which every `turnout-wear
+# --help` would pay; so is tqdm (with tqdm.auto about 60 ms).
 
 
 def _plot(ds, outdir: Path) -> list[Path]:
@@ -75,16 +84,12 @@ def dynamics(route, speed_kmh, model, out, plot_dir, vehicle, cars, turnout, tab
 
     from turnout_wear.dynamics.routes import route_setup
     from turnout_wear.dynamics.simulate import save_result, simulate
-    from turnout_wear.errors import ScenarioError
-    from turnout_wear.vehicle.params import load_train
 
     if not speed_kmh > 0:
         raise ScenarioError("speed_kmh", f"must be > 0, got {speed_kmh!r}")
     train = load_train(vehicle)
     if not 1 <= cars <= train.n_cars:
         raise ScenarioError("cars", f"must be between 1 and {train.n_cars}, got {cars}")
-    from turnout_wear.simulation.workers import check_workers, fork_map
-
     n_workers = check_workers(workers)
     setup = route_setup(route, turnout=turnout, tables=tables,
                         map_fn=lambda fn, items: fork_map(fn, items, n_workers))
@@ -94,10 +99,6 @@ def dynamics(route, speed_kmh, model, out, plot_dir, vehicle, cars, turnout, tab
         t_end = (setup.x_end - setup.x_start + 15.0 + length_train) / V
     irr = None
     if irregularity is not None:
-        import numpy as np
-
-        from turnout_wear.dynamics.irregularity import SPECTRA, read_irregularity, synthesise
-
         if irregularity in SPECTRA:
             irr = synthesise(np.arange(setup.x_start - 150.0, setup.x_end + 50.0, 0.05), irregularity, seed=seed)
         else:

@@ -6,6 +6,9 @@ import json
 
 import click
 
+# The stage modules (validation) are imported inside the commands, not here: each costs 0.5-2 s to import
+# (numba-compiled kernels, scipy, xarray), which every `turnout-wear --help` would pay.
+
 #: Models of ``results.nc``'s ``models`` attribute shown, in this order.
 _MODEL_KEYS = ("passage", "vehicle", "normal", "tangential", "wear", "smoothing")
 

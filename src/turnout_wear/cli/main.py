@@ -11,6 +11,17 @@ import sys
 import click
 
 from turnout_wear import __version__
+from turnout_wear.cli import (
+    compare_cmd,
+    contact_cmd,
+    dynamics_cmd,
+    info_cmd,
+    profile_cmd,
+    run_cmd,
+    sweep_cmd,
+    turnout_cmd,
+    validate_cmd,
+)
 from turnout_wear.errors import TurnoutWearError
 
 
@@ -38,33 +49,18 @@ def cli() -> None:
 
 
 def _attach() -> None:
-    # Imported here, not at module top, so `turnout-wear --help` stays fast and one stage's
-    # import error names itself.
-    # One import and one add_command per stage module (cli/<stage>_cmd.py), in pipeline order.
-    from turnout_wear.cli import profile_cmd
-
+    # One add_command per stage module (cli/<stage>_cmd.py), in pipeline order. The command modules are
+    # light: each imports its stage only inside its commands, so that `turnout-wear --help` stays fast.
     cli.add_command(profile_cmd.profile)
-    from turnout_wear.cli import run_cmd, turnout_cmd
-
     cli.add_command(turnout_cmd.turnout)
-    from turnout_wear.cli import contact_cmd
-
     cli.add_command(contact_cmd.contact)
-    from turnout_wear.cli import dynamics_cmd
-
     cli.add_command(dynamics_cmd.dynamics)
     for command in run_cmd.COMMANDS:
         cli.add_command(command)
-    from turnout_wear.cli import info_cmd, validate_cmd
-
     for command in info_cmd.COMMANDS:
         cli.add_command(command)
     cli.add_command(validate_cmd.validate_cmd)
-    from turnout_wear.cli import sweep_cmd
-
     cli.add_command(sweep_cmd.sweep); cli.add_command(sweep_cmd.forecast)  # noqa: E702
-    from turnout_wear.cli import compare_cmd
-
     cli.add_command(compare_cmd.compare)
 
 

@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import click
 
 from turnout_wear.errors import ProfileFormatError, TurnoutWearError
+
+# The stage modules (profiles, plotting, simulation.results) are imported inside the commands, not here:
+# each costs 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib, xarray), which every
+# `turnout-wear --help` would pay.
 
 _KIND = click.Choice(["wheel", "rail"])
 _UNIT = click.Choice(["mm", "m", "um", "auto"])
@@ -155,8 +160,6 @@ def convert(source, dest, kind, unit, mirror_y):
 def export(run_dir, section, tonnage, fmt, out):
     """Write the worn profile of a run's section at a snapshot (mm; the section's route frame: y toward
     the field side, z up, as in results.nc), for SIMPACK (.prr), MiniProf comparison (.ban) or CSV."""
-    import re
-
     from turnout_wear.profiles import write_profile
     from turnout_wear.simulation.results import worn_profile
 

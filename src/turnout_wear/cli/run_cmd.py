@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import click
 import numpy as np
 
 from turnout_wear.cli.validate_cmd import MEASURED as _MEASURED  # a file or example:NAME
+from turnout_wear.errors import RunExistsError, ScenarioError
+
+# The stage modules (simulation, validation, profiles) are imported inside the commands, not here: each
+# costs 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib, xarray), which every `turnout-wear
+# --help` would pay; so is tqdm (with tqdm.auto about 60 ms).
 
 
 def _load(scenario_path: str | None):
@@ -95,7 +101,6 @@ def scenario():
 @click.option("--force", is_flag=True, help="Overwrite FILE.")
 def scenario_init(file, force):
     """Write the default scenario, with a comment on every key, to FILE."""
-    from turnout_wear.errors import RunExistsError
     from turnout_wear.simulation.scenario import default_scenario, write_scenario
 
     p = Path(file)
@@ -157,8 +162,6 @@ def _calibration_progress():
     """A ``progress`` callback for :func:`fit_coefficient_scale` that writes a line when each run starts
     and ends (the case, its coefficient scale, depth and the elapsed time) and a tonnage bar while it
     runs, all on stderr; and a function closing the bar."""
-    import sys
-
     from tqdm.auto import tqdm
 
     state = {"bar": None}
@@ -223,7 +226,6 @@ def calibrate(scenario_path, measured, section, component, tonnage, out_dir, ali
 
     Each evaluated case is a full run (in OUT/run_0, run_1, ...); progress goes to stderr. MEASURED may
     be example:straight_4821, the shipped SYNTHETIC example profile (not a measurement)."""
-    from turnout_wear.errors import ScenarioError
     from turnout_wear.simulation.calibrate import fit_coefficient_scale
     from turnout_wear.simulation.engine import new_section_profile
     from turnout_wear.validation.align import measured_wear_depth, normal_depth, surface_indices

@@ -7,6 +7,12 @@ from pathlib import Path
 
 import click
 
+from turnout_wear.simulation.forecast import forecast_run, forecast_sweep, is_sweep_dir
+
+# The stage modules (simulation.sweep, plotting) are imported inside the commands, not here: each costs
+# 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib, xarray), which every `turnout-wear --help`
+# would pay; so is tqdm (with tqdm.auto about 60 ms).
+
 
 @click.command("sweep")
 @click.argument("sweep_file", type=click.Path(exists=True, dir_okay=False))
@@ -29,9 +35,11 @@ def sweep(sweep_file, out_dir, scheduler, n_workers, force, engine, no_figures, 
     case is recorded (cases/<id>/error.txt and sweep.csv) and the others go on. Exit code 1 if any
     case failed.
     """
-    try:
+    try:  # the optional extra (dask.distributed), which turnout_wear.simulation.sweep needs
         from turnout_wear.simulation.sweep import load_sweep, plan_cases, resolve_engine_factory, run_sweep
-    except ImportError as exc:
+    except ModuleNotFoundError as exc:
+        if (exc.name or "").partition(".")[0] not in ("dask", "distributed"):
+            raise
         raise click.ClickException(
             f"sweeps run on Dask, which is not installed ({exc.name or exc}); install the extra: "
             "pip install 'turnout-wear[sweep]'"
@@ -91,8 +99,6 @@ class _CasesFailed(click.ClickException):
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 def forecast(run_dir, limit_mm, extrapolate, as_json):
     """Tonnage at which each section's maximum depth reaches --limit-mm, for a run or every case of a sweep."""
-    from turnout_wear.simulation.forecast import forecast_run, forecast_sweep, is_sweep_dir
-
     if not (limit_mm > 0 and limit_mm < float("inf")):
         raise click.BadParameter(f"must be a finite depth > 0 mm, got {limit_mm}", param_hint="--limit-mm")
     if is_sweep_dir(run_dir):

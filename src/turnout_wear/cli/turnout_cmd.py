@@ -6,8 +6,13 @@ import json
 import math
 
 import click
+import numpy as np
 
 from turnout_wear.errors import TurnoutWearError
+
+# The stage modules (turnout, contact.geometry, profiles, plotting) are imported inside the commands, not
+# here: each costs 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib), which every `turnout-wear
+# --help` would pay.
 
 
 class _TypedError(click.ClickException):
@@ -153,8 +158,6 @@ def show(source: str, route: str, side, x_mm, frog: bool, carrying: bool, out: s
 
     t = _load(source)
     if carrying:
-        import numpy as np
-
         from turnout_wear.contact.geometry import WheelsetGeometry
         from turnout_wear.contact.geometry.carrying import carrying_map
         from turnout_wear.profiles import builtin_profile

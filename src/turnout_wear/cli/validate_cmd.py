@@ -7,6 +7,12 @@ from pathlib import Path
 
 import click
 
+from turnout_wear.cli.info_cmd import echo_sections, load_info
+
+# The stage modules (validation, profiles, plotting) are imported inside the commands, not here: each costs
+# 0.5-2 s to import (numba-compiled kernels, scipy, matplotlib, xarray), which every `turnout-wear --help`
+# would pay.
+
 
 def _parse_region(text: str) -> tuple[float, float, float, float]:
     """``"YMIN,YMAX,ZMIN,ZMAX"`` in mm -> a box in m."""
@@ -87,8 +93,6 @@ def validate_cmd(results, measured_profile, section, list_only, tonnage, out_dir
     from turnout_wear.validation.validate import report_markdown, validate
 
     if list_only:
-        from turnout_wear.cli.info_cmd import echo_sections, load_info
-
         info = load_info(results)
         if as_json:
             click.echo(json.dumps(info.to_dict()["entries"]))
