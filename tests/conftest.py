@@ -11,7 +11,7 @@ pytest_plugins = ["pytester"]
 
 @pytest.fixture(scope="session")
 def shared_dir() -> Path:
-    """The shared read-only data folder ``../shared`` next to the repository (``/work/shared``).
+    """The shared read-only data folder ``../shared`` next to the repository.
 
     Unlicensed reference data (``profiles/found``) live only there and are used only by tests. Tests
     using this fixture are skipped when the folder is absent (e.g. on a fresh clone).

@@ -1,8 +1,9 @@
 """Variable sections: CONTACT ``.slcs`` files load as the same kind of object as the design rails.
 
-Reference data: CONTACT test bank (Vollebregt, Apache-2.0) in ``/work/shared/profiles/contact``;
-``cross_nose.slcs`` is documented there as an artificial crossing nose rising at 1:10 (its 21 slices
-are one shape lifted 1 mm every 10 mm), so the section between two slices is known in closed form.
+Reference data: CONTACT test bank (Vollebregt, Apache-2.0) in ``../shared/profiles/contact`` (the
+``shared_dir`` fixture); ``cross_nose.slcs`` is documented there as an artificial crossing nose rising
+at 1:10 (its 21 slices are one shape lifted 1 mm every 10 mm), so the section between two slices is
+known in closed form.
 """
 
 from __future__ import annotations

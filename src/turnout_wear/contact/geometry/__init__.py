@@ -1,6 +1,6 @@
 """Rigid wheel-rail contact geometry: multi-point contact search, contact tables, equivalent conicity.
 
-Public API (``/work/notes/interfaces.md``, "Contact geometry"): :class:`WheelsetGeometry`,
+Public API (``docs/architecture.md``, the ``contact.geometry`` row): :class:`WheelsetGeometry`,
 :class:`TrackSection`, :func:`contact_points` -> :class:`WheelsetContact`, :func:`contact_table` ->
 :class:`ContactTable`, :func:`turnout_tables` -> :class:`TurnoutContactTables`, :class:`StackedTables`,
 :func:`interp_stacked` (numba), :func:`equivalent_conicity`. Method: ``docs/decisions/contact-geometry.md``.
