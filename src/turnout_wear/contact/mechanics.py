@@ -11,10 +11,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
 from turnout_wear.contact.normal import NORMAL_MODELS, split_load
+from turnout_wear.contact.normal.models import B_MIN
 from turnout_wear.contact.patch import ContactPatch, ContactPoint, TangentialResult
 from turnout_wear.contact.tangential import TANGENTIAL_MODELS
 from turnout_wear.conventions import E_STEEL, NU_STEEL, RAIL_CANT_1_40
+from turnout_wear.errors import ConvergenceError
 
 #: Contact points whose undeformed gap exceeds this after the load split carry no load (m).
 GAP_OPEN = 1e-12
@@ -57,8 +60,6 @@ def normal_patch(model, cp: ContactPoint, N: float, E: float = E_STEEL, nu: floa
     """
     from dataclasses import replace
 
-    from turnout_wear.contact.normal.models import B_MIN
-    from turnout_wear.errors import ConvergenceError
 
     try:
         return model.solve(cp, N, E, nu, ns=ns, nx=nx), False
@@ -121,7 +122,6 @@ def solve_wheel(wheel, rail, y: float, N: float, *, side: str = "right", xi: flo
         Flange-back distance (m); default the wheel profile's ``meta["back_to_back"]`` if present, else
         the geometry's default.
     """
-    from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
 
     if side not in ("left", "right"):
         raise ValueError(f"side must be 'left' or 'right', got {side!r}")

@@ -35,6 +35,8 @@ from typing import ClassVar
 import numba as nb
 import numpy as np
 
+from turnout_wear.contact.normal.hertz import hertz
+from turnout_wear.contact.tangential.kalker_coefficients import kalker_coefficients
 from turnout_wear.contact.tangential.scalar_laws import polach_nb
 from turnout_wear.conventions import E_STEEL, NU_STEEL
 from turnout_wear.registry import Registry
@@ -106,7 +108,6 @@ _LOG_G = np.linspace(math.log(0.05), math.log(20.0), 121)
 @lru_cache(maxsize=4)
 def _hertz_shape(E: float, nu: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``a1, b1, d1`` on the ``log rho`` grid (see module docstring)."""
-    from turnout_wear.contact.normal.hertz import hertz
 
     a1 = np.empty_like(_LOG_RHO)
     b1 = np.empty_like(_LOG_RHO)
@@ -153,7 +154,6 @@ def hertz_constants(A, B, E: float = E_STEEL, nu: float = NU_STEEL):
 @lru_cache(maxsize=4)
 def kalker_table(nu: float = NU_STEEL) -> np.ndarray:
     """Kalker's C11, C22, C23 on a grid of ``log(a/b)``: array (ng, 4) = [log g, C11, C22, C23]."""
-    from turnout_wear.contact.tangential.kalker_coefficients import kalker_coefficients
 
     out = np.empty((_LOG_G.size, 4))
     for i, lg in enumerate(_LOG_G):

@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
 from turnout_wear.dynamics.analytic_tables import K_SLOTS, StackedTables
+from turnout_wear.profiles import builtin_profile
 
 
 def plain_track_tables(wheel: str = "LMA", rail: str = "CHN60", y=None, cant: float | None = None) -> StackedTables:
@@ -31,8 +33,6 @@ def plain_track_tables(wheel: str = "LMA", rail: str = "CHN60", y=None, cant: fl
     cant : float, optional
         Rail cant (rad); default the geometry stage's (1:40).
     """
-    from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
-    from turnout_wear.profiles import builtin_profile
 
     y = np.arange(-0.012, 0.012001, 0.00025) if y is None else np.asarray(y, float)
     ws = WheelsetGeometry(builtin_profile(wheel))

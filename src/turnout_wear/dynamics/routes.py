@@ -14,8 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from turnout_wear.contact.geometry import WheelsetGeometry
+from turnout_wear.contact.geometry import component_tables as ct
+from turnout_wear.contact.geometry.table_cache import cached_route_tables
 from turnout_wear.dynamics.analytic_tables import arc_tables
 from turnout_wear.errors import ScenarioError
+from turnout_wear.profiles import builtin_profile
+from turnout_wear.turnout import builtin_turnout
 
 ROUTES = ("straight", "diverging")
 DEFAULT_Y = np.arange(-0.015, 0.015001, 0.0005)
@@ -44,7 +49,6 @@ class RouteSetup:
 
 
 def _turnout(name: str):
-    from turnout_wear.turnout import builtin_turnout
 
     return builtin_turnout(name)
 
@@ -62,10 +66,6 @@ def _geometry_tables(turnout, route: str, y: np.ndarray, dx: float, map_fn=None)
     """Measured-profile turnout tables from the geometry stage: the sections every ``dx`` refined in the
     switch and frog transfer zones (:func:`~turnout_wear.contact.geometry.table_cache.cached_route_tables`),
     the same for every call with this wheel, turnout, route and grid: computed once, then read."""
-    from turnout_wear.contact.geometry import WheelsetGeometry
-    from turnout_wear.contact.geometry import component_tables as ct
-    from turnout_wear.contact.geometry.table_cache import cached_route_tables
-    from turnout_wear.profiles import builtin_profile
 
     ws = WheelsetGeometry(builtin_profile("LMA"))
     length = float(turnout.route_length(route))

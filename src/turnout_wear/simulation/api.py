@@ -22,9 +22,12 @@ from turnout_wear.errors import (
     ScenarioError,
     TurnoutWearError,
 )
+from turnout_wear.simulation.engine import build_run
 from turnout_wear.simulation.loop import has_checkpoint, run_loop
+from turnout_wear.simulation.report import write_report
 from turnout_wear.simulation.results import to_dataset, write_netcdf, write_sections_csv, write_summary
 from turnout_wear.simulation.scenario import Scenario, load_scenario, write_scenario
+from turnout_wear.simulation.workers import check_workers
 
 CHECKPOINT = "checkpoint"
 
@@ -116,7 +119,6 @@ def run_scenario(
         Keep the wear loop's checkpoint (``checkpoint/``, 10-40 MB) after the run has finished; by
         default it is removed once the results are written, since a finished run has nothing to resume.
     """
-    from turnout_wear.simulation.workers import check_workers
 
     n_workers = check_workers(workers)
     out = Path(out_dir)
@@ -209,7 +211,6 @@ def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, wor
     else:
         write_scenario(scenario, out / "scenario.toml")
     if engine_factory is None:
-        from turnout_wear.simulation.engine import build_run
 
         engine_factory = build_run
     t0 = time.perf_counter()
@@ -270,7 +271,6 @@ def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, wor
         # the results are written: a finished run has nothing to resume (removed before the report,
         # which links the files that stay)
         shutil.rmtree(out / CHECKPOINT, ignore_errors=True)
-    from turnout_wear.simulation.report import write_report
 
     write_report(out, ds, summary)
     (out / "run.json").write_text(json.dumps({"status": "complete", "version": __version__}))

@@ -32,8 +32,12 @@ from functools import partial
 
 import numpy as np
 
+from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
+from turnout_wear.contact.geometry.route_tables import RouteTables
+from turnout_wear.contact.mechanics import normal_patch
 from turnout_wear.conventions import RAIL_CANT_1_40
 from turnout_wear.dynamics.passages import PASSAGE_MODELS, PassageInputs, PassageSection
+from turnout_wear.profiles import builtin_profile
 from turnout_wear.simulation.loop import PassageWear
 from turnout_wear.simulation.models import (
     Models,
@@ -43,10 +47,14 @@ from turnout_wear.simulation.models import (
     run_references,
     unit_passes_per_train,
 )
+from turnout_wear.simulation.passage_wear import wheelset_wear
 from turnout_wear.simulation.scenario import Scenario, load_rail, load_wheel
 from turnout_wear.simulation.sections import reported_names, run_sections
 from turnout_wear.simulation.state import ComponentState, SectionState
 from turnout_wear.simulation.workers import fork_map
+from turnout_wear.smoothing import smooth
+from turnout_wear.turnout import load_turnout
+from turnout_wear.vehicle.params import load_train
 
 
 @dataclass
@@ -111,7 +119,6 @@ class WearEngine:
     def passage_sections(self, sections: list[SectionState]):
         """``(by_x, sections of the passage model)``: position -> {side: SectionState}, and per position
         (sorted) a :class:`~turnout_wear.dynamics.passages.PassageSection` of the current profiles."""
-        from turnout_wear.contact.geometry import TrackSection
 
         by_x: dict[float, dict[str, SectionState]] = {}
         for s in sections:
@@ -143,7 +150,6 @@ class WearEngine:
         ``len(history)``); the passage model derives the seeds of its irregularity realisations from it,
         so a run is reproducible and a resumed run repeats an uninterrupted one.
         """
-        from turnout_wear.simulation.passage_wear import wheelset_wear
 
         timings = {"dynamics": 0.0, "contact": 0.0, "wear": 0.0, "smoothing": 0.0}
         t0 = time.perf_counter()
@@ -196,7 +202,6 @@ class WearEngine:
         return PassageWear(depth, timings, info)
 
     def _smooth(self, d: np.ndarray, comp: ComponentState) -> np.ndarray:
-        from turnout_wear.smoothing import smooth
 
         ds = float(np.mean(np.diff(comp.s)))
         sm = smooth(d, ds, method=self.models.smoothing, **self.models.smoothing_params)
@@ -210,11 +215,6 @@ class WearEngine:
 def build_run(scenario: Scenario, workers: int = 1) -> RunSetup:
     """Turnout, wheelset, train, models and worn sections of a scenario; the engine shares each call's
     independent pieces among ``workers`` processes (the caller included)."""
-    from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry
-    from turnout_wear.contact.geometry.route_tables import RouteTables
-    from turnout_wear.contact.mechanics import normal_patch
-    from turnout_wear.turnout import load_turnout
-    from turnout_wear.vehicle.params import load_train
 
     turnout = load_turnout(scenario["turnout.name"], rail=load_rail(scenario))
     route = scenario["turnout.route"]
@@ -242,8 +242,6 @@ def build_run(scenario: Scenario, workers: int = 1) -> RunSetup:
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) the kernels a run uses, e.g. once per Dask worker."""
-    from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
-    from turnout_wear.profiles import builtin_profile
 
     ws = WheelsetGeometry(builtin_profile("LMA"))
     contact_points(ws, TrackSection((builtin_profile("CHN60"),)), 0.001)

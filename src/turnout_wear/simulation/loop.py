@@ -29,7 +29,7 @@ from typing import Protocol
 
 import numpy as np
 
-from turnout_wear.errors import ContactLossError, ConvergenceError
+from turnout_wear.errors import CheckpointError, ContactLossError, ConvergenceError
 from turnout_wear.simulation.state import SectionState, max_increment
 
 #: Tolerance on tonnage comparisons (Mt).
@@ -365,7 +365,6 @@ def load_checkpoint(directory, sections: list[SectionState], fingerprint: dict |
     import hashlib
     import math
 
-    from turnout_wear.errors import CheckpointError
 
     d = Path(directory)
     mpath = d / "state.json"

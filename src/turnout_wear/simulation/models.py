@@ -15,8 +15,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from turnout_wear.conventions import G_ACC, brinell_to_pa
+from turnout_wear.dynamics.contact_law import DYNAMICS_CREEP_LAWS
+from turnout_wear.dynamics.irregularity import REFERENCES as IRREGULARITY_REFERENCES
+from turnout_wear.dynamics.irregularity import SPECTRA
 from turnout_wear.dynamics.passages import PASSAGE_MODELS, PassageConfig
 from turnout_wear.simulation.scenario import Scenario, build_model, model_parameter_keys
+from turnout_wear.smoothing import SMOOTHERS
+from turnout_wear.wear import Material
 
 #: Parameter of a passage model -> (scenario key, factor to its SI unit or None).
 PASSAGE_KEYS = {
@@ -47,7 +52,6 @@ class Models:
 
     @classmethod
     def from_scenario(cls, sc: Scenario) -> Models:
-        from turnout_wear.wear import Material
 
         return cls(
             normal=build_model(sc, "contact.normal", "contact.normal_params"),
@@ -65,7 +69,6 @@ class Models:
     def references(self) -> dict:
         """Literature references of the contact, wear and smoothing models, by family (``summary.json``);
         every registered model has at least one (:mod:`turnout_wear.registry`)."""
-        from turnout_wear.smoothing import SMOOTHERS
 
         out = {key: list(getattr(self, key).references) for key in ("normal", "tangential", "wear")}
         out["smoothing"] = SMOOTHERS.references(self.smoothing)
@@ -161,9 +164,6 @@ def run_references(scenario: Scenario, models: Models) -> dict:
     """Literature of every model of the run, by family: contact, wear and smoothing models, the passage
     model, and for multibody passages the creep law of the dynamics and the irregularity spectrum (a
     quasi-static passage runs no dynamics)."""
-    from turnout_wear.dynamics.contact_law import DYNAMICS_CREEP_LAWS
-    from turnout_wear.dynamics.irregularity import REFERENCES as IRREGULARITY_REFERENCES
-    from turnout_wear.dynamics.irregularity import SPECTRA
 
     refs = models.references()
     refs["passage"] = PASSAGE_MODELS.references(scenario["dynamics.model"])

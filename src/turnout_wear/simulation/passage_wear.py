@@ -22,6 +22,10 @@ import time
 
 import numpy as np
 
+from turnout_wear.contact.geometry import contact_points
+from turnout_wear.contact.mechanics import solve_point
+from turnout_wear.wear import patch_wear, wear_depth_on_profile
+
 
 def loads_and_creepages(pts, wp) -> list[tuple]:
     """``(point, N, (xi, eta, phi), patch, fell_back)`` of each contact point ``pts`` of one wheel.
@@ -65,9 +69,6 @@ def wheelset_wear(models, wheelset, normal_patch, track, pair, wp_pair, depth, t
     timings, info : dict
         CPU time of "contact" and "wear" (s); counts "patches", "contacts_missing", "normal_fallback".
     """
-    from turnout_wear.contact.geometry import contact_points
-    from turnout_wear.contact.mechanics import solve_point
-    from turnout_wear.wear import patch_wear, wear_depth_on_profile
 
     m = models
     wl = wp_pair[0]

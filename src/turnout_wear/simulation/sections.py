@@ -14,6 +14,7 @@ import numpy as np
 from turnout_wear.errors import ScenarioError
 from turnout_wear.simulation.scenario import Scenario, load_rail
 from turnout_wear.simulation.state import ComponentState, SectionState
+from turnout_wear.turnout import load_turnout
 
 #: Default reported section of each route (the sections the paper measured).
 DEFAULT_REPORTED = {"straight": "straight_4821", "diverging": "curved_7927"}
@@ -78,7 +79,6 @@ def new_section_profile(scenario: Scenario, name: str, component: str | None = N
     ``component`` is a label ("switch rail", "stock rail", "point rail", "wing rail"); default the
     machined rail of the section.
     """
-    from turnout_wear.turnout import load_turnout
 
     t = load_turnout(scenario["turnout.name"], rail=load_rail(scenario))
     sec = t.named_section(name)

@@ -36,6 +36,8 @@ output against each key come from :func:`turnout_wear.plotting.sweep.plot_sweep`
 from __future__ import annotations
 
 import copy
+import csv
+import difflib
 import hashlib
 import importlib
 import json
@@ -47,15 +49,21 @@ import threading
 import tomllib
 import traceback
 from collections.abc import Callable
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from itertools import product
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import xarray as xr
+from distributed import Client, LocalCluster, as_completed
 from distributed.diagnostics.plugin import WorkerPlugin
 
+from turnout_wear import __version__
 from turnout_wear.errors import RunExistsError, ScenarioError
+from turnout_wear.simulation.api import CHECKPOINT, run_scenario
+from turnout_wear.simulation.loop import has_checkpoint
 from turnout_wear.simulation.scenario import SCHEMA, Scenario, load_scenario, parse_scenario_dict
 
 log = logging.getLogger(__name__)
@@ -123,8 +131,6 @@ def _flatten(table: dict, prefix: str = "") -> dict[str, Any]:
 
 
 def _check_key(dotted: str, where: str, path: str | None) -> None:
-    import difflib
-
     section, _, key = dotted.partition(".")
     valid = [f"{s}.{k}" for s, keys in SCHEMA.items() for k in keys]
     if section in SCHEMA and key in SCHEMA[section]:
@@ -314,27 +320,30 @@ def warm_up_worker(engine_factory=None) -> str:
     """Warm the numba caches of the engine in this process, once per process and engine module.
 
     Calls ``warm_up()`` of the engine's module (:data:`DEFAULT_ENGINE_MODULE` for the real engine) when
-    it has one; when the module or the function does not exist this is a documented no-op (the first
-    case then compiles or loads the numba caches itself). Returns what was done.
+    it has one; a module without ``warm_up()`` is a documented no-op (the first case then compiles or
+    loads the numba caches itself). Returns what was done.
+
+    Raises
+    ------
+    ScenarioError
+        A ``"module:attribute"`` engine given by name (``--engine``) cannot be loaded in this process.
     """
     module = _engine_module(engine_factory)
     if module in _WARMED:
         return _WARMED[module]
-    try:
-        mod = importlib.import_module(module)
-    except ImportError:
-        result = f"no-op: {module} is not importable"
+    if isinstance(engine_factory, str):
+        resolve_engine_factory(engine_factory)  # a name the user gave that does not load: ScenarioError
+    mod = importlib.import_module(module)
+    fn = getattr(mod, "warm_up", None)
+    if callable(fn):
+        try:
+            fn()
+            result = f"{module}.warm_up() called"
+        except Exception as exc:  # a failed warm-up must not take the worker down
+            log.warning("warm-up of %s failed: %s", module, exc)
+            result = f"{module}.warm_up() failed: {exc}"
     else:
-        fn = getattr(mod, "warm_up", None)
-        if callable(fn):
-            try:
-                fn()
-                result = f"{module}.warm_up() called"
-            except Exception as exc:  # a failed warm-up must not take the worker down
-                log.warning("warm-up of %s failed: %s", module, exc)
-                result = f"{module}.warm_up() failed: {exc}"
-        else:
-            result = f"no-op: {module} has no warm_up()"
+        result = f"no-op: {module} has no warm_up()"
     _WARMED[module] = result
     return result
 
@@ -353,7 +362,10 @@ class WarmUpPlugin(WorkerPlugin):
         self.engine_factory = engine_factory
 
     def setup(self, worker):
-        warm_up_worker(self.engine_factory)
+        try:
+            warm_up_worker(self.engine_factory)
+        except ScenarioError as exc:  # the engine does not load here: every case on this worker says so
+            log.warning("warm-up: %s", exc)
 
 
 def run_case(case_id: str, scenario: Scenario, case_dir: str, action: str, engine_factory=None) -> dict:
@@ -363,8 +375,6 @@ def run_case(case_id: str, scenario: Scenario, case_dir: str, action: str, engin
     checkpoint). Returns ``{"id", "status": "complete" | "failed", "summary" | "error"}``; a failure
     also writes ``error.txt`` (the traceback) and ``run.json`` with status ``failed``.
     """
-    from turnout_wear.simulation.api import run_scenario
-
     d = Path(case_dir)
     # one case at a time per process: workers with several threads stay safe (pyplot is not thread-safe);
     # one process per case too (workers=1): the sweep's workers already share the cores
@@ -412,9 +422,6 @@ def plan_cases(sweep: Sweep, out: Path, force: bool = False) -> dict[str, str]:
     RunExistsError
         A case directory holds a finished or interrupted run of another scenario and ``force`` is off.
     """
-    from turnout_wear.simulation.api import CHECKPOINT
-    from turnout_wear.simulation.loop import has_checkpoint
-
     plan, conflicts = {}, []
     for case in sweep.cases:
         d = out / "cases" / case.id
@@ -467,8 +474,6 @@ class SweepOutcome:
 
 
 def _write_manifest(sweep: Sweep, out: Path) -> None:
-    from turnout_wear import __version__
-
     if sweep.text:
         (out / "sweep.toml").write_text(sweep.text, encoding="utf-8")
     manifest = {
@@ -480,8 +485,6 @@ def _write_manifest(sweep: Sweep, out: Path) -> None:
 
 
 def _open_client(scheduler: str | None, n_workers: int | None, n_cases: int, stack):
-    from distributed import Client, LocalCluster
-
     if scheduler:
         try:
             return stack.enter_context(Client(scheduler, timeout="30s"))
@@ -497,10 +500,6 @@ def _open_client(scheduler: str | None, n_workers: int | None, n_cases: int, sta
 
 
 def _execute(sweep, out, plan, client, scheduler, n_workers, engine_factory, progress, records) -> None:
-    from contextlib import ExitStack
-
-    from distributed import as_completed
-
     todo = [c for c in sweep.cases if plan[c.id] != "skip"]
     if not todo:
         return
@@ -612,8 +611,6 @@ def combine(sweep: Sweep, summaries: dict[str, dict], records: dict[str, dict]):
     ``interval_start_Mt`` and ``interval_end_Mt``; ``tonnage_Mt``, ``n_updates``, ``run_time_s``,
     ``case_id``, ``status``, ``error`` per case.
     """
-    import xarray as xr
-
     if sweep.mode == "grid":
         dims = list(sweep.keys)
         shape = tuple(len(sweep.axes[k]) for k in dims)
@@ -695,8 +692,6 @@ def _fmt(v: Any) -> str:
 
 def write_csv(ds, sweep_keys: list[str], path: Path) -> Path:
     """``sweep.csv``: one row per case and section (one row with the error for a failed case)."""
-    import csv
-
     stacked = ds if "case" in ds.dims else ds.stack(case=sweep_keys)
     n_int = ds.sizes["interval"]
     labels: list[str] = []

@@ -18,6 +18,8 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from turnout_wear.contact.geometry import component_tables as ct
+from turnout_wear.contact.geometry import table_cache as tc
+from turnout_wear.contact.geometry.tables import turnout_section
 
 #: Section spacing of the new-profile tables away from the worn sections (m).
 ROUTE_DX = 0.5
@@ -60,7 +62,6 @@ class RouteTables:
 
     def new_table(self, x: float):
         """The new-profile table of the turnout's section at ``x`` (m)."""
-        from turnout_wear.contact.geometry.tables import turnout_section
 
         return ct.component_table(self.wheelset, turnout_section(self.turnout, x, self.route), self.y)
 
@@ -80,7 +81,6 @@ class RouteTables:
         -------
         ComponentStackedTables
         """
-        from turnout_wear.contact.geometry import table_cache as tc
 
         def pmap(fn, items):
             return list(map_fn(fn, items)) if map_fn is not None else [fn(v) for v in items]

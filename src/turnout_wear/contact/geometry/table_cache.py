@@ -32,7 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
+import turnout_wear
+from turnout_wear.contact.geometry import component_tables as ct
 from turnout_wear.contact.geometry.component_tables import ComponentTable
+from turnout_wear.contact.geometry.tables import cache_dir, turnout_section
 
 #: Environment variable that disables the cache (any non-empty value other than "0").
 NO_CACHE_ENV = "TURNOUT_WEAR_NO_TABLE_CACHE"
@@ -47,7 +50,6 @@ _ARRAYS = ("y", "roll", "dz", "fields", "status", "crown")
 @functools.lru_cache(maxsize=1)
 def code_fingerprint() -> str:
     """SHA-256 of the source of the modules that compute contact tables (geometry, profiles, turnout)."""
-    import turnout_wear
 
     root = Path(turnout_wear.__file__).parent
     h = hashlib.sha256()
@@ -101,7 +103,6 @@ def cache_enabled() -> bool:
 
 
 def _path(key: str, cache: Path | None) -> Path:
-    from turnout_wear.contact.geometry.tables import cache_dir
 
     return Path(cache or cache_dir()) / "component-tables" / f"{key}.npz"
 
@@ -194,8 +195,6 @@ def cached_route_tables(label: str, wheelset, turnout, route: str, y, positions,
     cache : Path, optional
         Cache directory; default :func:`~turnout_wear.contact.geometry.tables.cache_dir`.
     """
-    from turnout_wear.contact.geometry import component_tables as ct
-    from turnout_wear.contact.geometry.tables import turnout_section
 
     y = np.asarray(y, float)
     xs = [float(x) for x in positions]

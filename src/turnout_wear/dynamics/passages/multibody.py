@@ -44,6 +44,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from turnout_wear.dynamics.irregularity import SPECTRA, read_irregularity, synthesise
 from turnout_wear.dynamics.passages.base import (
     PASSAGE_MODELS,
     ContactState,
@@ -52,6 +53,8 @@ from turnout_wear.dynamics.passages.base import (
     PassageSection,
     WheelPass,
 )
+from turnout_wear.dynamics.simulate import section_contact_states, simulate
+from turnout_wear.dynamics.time_step import auto_time_step
 
 
 @PASSAGE_MODELS.register("multibody")
@@ -115,7 +118,6 @@ class MultibodyPassage:
     def track_irregularity(self, route_start_m: float, route_end_m: float, update_index: int, realisation: int):
         """``((x, irr), seed)`` of one passage: ``(x, irr)`` for :func:`simulate` (None for ``"none"``)
         and the synthesis seed (None unless synthesised)."""
-        from turnout_wear.dynamics.irregularity import SPECTRA, read_irregularity, synthesise
 
         kind = self.irregularity
         if kind == "none":
@@ -192,8 +194,6 @@ class MultibodyPassage:
             Per section [left, right] WheelPass pairs; the synthesis seed (None unless synthesised); the
             dynamics' record (:func:`~turnout_wear.dynamics.simulate.simulate`).
         """
-        from turnout_wear.dynamics.simulate import simulate
-        from turnout_wear.dynamics.time_step import auto_time_step
 
         cfg = inputs.config
         irr, seed = self.track_irregularity(cfg.route_start_m, cfg.route_end_m, update_index, realisation)
@@ -212,7 +212,6 @@ class MultibodyPassage:
         searches the contacts on the section at ``WheelPass.y``, so ``y`` is taken relative to the
         displaced rails: minus the mean lateral irregularity of both rails at the section (m).
         """
-        from turnout_wear.dynamics.simulate import section_contact_states
 
         st = section_contact_states(res, xs)
         # plain arrays once: indexing the Dataset per wheel and contact costs more than the wear itself

@@ -17,6 +17,9 @@ from typing import ClassVar
 
 import numpy as np
 
+from turnout_wear.contact.geometry import contact_points
+from turnout_wear.contact.normal import split_load
+from turnout_wear.contact.tangential.kalker_coefficients import kalker_coefficients
 from turnout_wear.conventions import G_ACC
 from turnout_wear.dynamics.passages.base import (
     PASSAGE_MODELS,
@@ -75,7 +78,6 @@ class QuasiStaticPassage:
         """Lateral position of pure rolling on a curve, ``delta_r(y) = -2 b0 r0 kappa`` (0 on straight)."""
         if abs(kappa) < 1e-9:
             return 0.0
-        from turnout_wear.contact.geometry import contact_points
 
         ws = inputs.wheelset
         ys = np.linspace(-0.012, 0.012, 49)
@@ -90,7 +92,6 @@ class QuasiStaticPassage:
     def loaded_points(inputs: PassageInputs, wc) -> dict[str, list]:
         """Per side, ``(point, N, patch, fell_back)`` of every loaded contact point of a wheelset: the
         static wheel load split over the points by their gaps, the patch of the run's normal model."""
-        from turnout_wear.contact.normal import split_load
 
         cfg = inputs.config
         out = {}
@@ -115,7 +116,6 @@ class QuasiStaticPassage:
         theory, on the patch of the run's normal model), so the relative spin that makes the creep
         forces balance a traction ``F`` is ``omega = (F + S1) / S2``.
         """
-        from turnout_wear.contact.tangential.kalker_coefficients import kalker_coefficients
 
         cfg = inputs.config
         G = cfg.E_Pa / (2 * (1 + cfg.nu))
@@ -132,7 +132,6 @@ class QuasiStaticPassage:
                map_fn=None) -> PassageRecords:
         """WheelPass records per section; ``update_index`` and ``map_fn`` are accepted and not used
         (nothing is random; the sections are cheap)."""
-        from turnout_wear.contact.geometry import contact_points
 
         cfg, ws, train = inputs.config, inputs.wheelset, inputs.train
         n_ws = 4 * train.n_cars
