@@ -216,15 +216,15 @@ def build_run(scenario: Scenario, workers: int = 1) -> RunSetup:
     """Turnout, wheelset, train, models and worn sections of a scenario; the engine shares each call's
     independent pieces among ``workers`` processes (the caller included)."""
 
-    turnout = load_turnout(scenario["turnout.name"], rail=load_rail(scenario))
-    route = scenario["turnout.route"]
+    turnout = load_turnout(scenario.si.turnout.name, rail=load_rail(scenario))
+    route = scenario.si.turnout.route
     reported = reported_names(scenario, turnout)
     sections, primary, xs = run_sections(scenario, turnout)
-    train = load_train(scenario["vehicle.parameters"])
-    if scenario["vehicle.traction_scale"] != 1.0:
+    train = load_train(scenario.si.vehicle.parameters)
+    if scenario.si.vehicle.traction_scale != 1.0:
         from dataclasses import replace
 
-        train = replace(train, resistance=train.resistance.scaled(scenario["vehicle.traction_scale"]))
+        train = replace(train, resistance=train.resistance.scaled(scenario.si.vehicle.traction_scale))
     wheel = load_wheel(scenario)
     wheelset = WheelsetGeometry(wheel)
     models = Models.from_scenario(scenario)
@@ -233,7 +233,7 @@ def build_run(scenario: Scenario, workers: int = 1) -> RunSetup:
     inputs = PassageInputs(train, wheelset, passage_config(scenario, turnout, train, offset),
                            partial(normal_patch, models.normal, E=models.E, nu=models.nu),
                            RouteTables(wheelset, turnout, route))
-    passage = PASSAGE_MODELS.build(scenario["dynamics.model"], passage_parameters(scenario), field="dynamics")
+    passage = PASSAGE_MODELS.build(scenario.si.dynamics.model, passage_parameters(scenario), field="dynamics")
     engine = WearEngine(passage, inputs, models, turnout, unit_passes_per_train(scenario, train.mass),
                         workers=workers)
     model_names, notes = run_metadata(scenario, turnout, train, wheel, len(sections), xs.size, engine.mass_factor)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from turnout_wear.conventions import G_ACC, brinell_to_pa
+from turnout_wear.conventions import G_ACC
 from turnout_wear.dynamics.contact_law import DYNAMICS_CREEP_LAWS
 from turnout_wear.dynamics.irregularity import REFERENCES as IRREGULARITY_REFERENCES
 from turnout_wear.dynamics.irregularity import SPECTRA
@@ -23,7 +23,8 @@ from turnout_wear.simulation.scenario import Scenario, build_model, model_parame
 from turnout_wear.smoothing import SMOOTHERS
 from turnout_wear.wear import Material
 
-#: Parameter of a passage model -> (scenario key, factor to its SI unit or None).
+#: Parameter of a passage model -> (the scenario key it is read from, as a field of ``Scenario.si.dynamics``;
+#: the factor to its SI unit, applied by :mod:`turnout_wear.simulation.config`, or None).
 PASSAGE_KEYS = {
     "lateral_spread_m": ("dynamics.lateral_spread_mm", 1e-3),
     "irregularity": ("dynamics.irregularity", None),
@@ -57,13 +58,13 @@ class Models:
             normal=build_model(sc, "contact.normal", "contact.normal_params"),
             tangential=build_model(sc, "contact.tangential", "contact.tangential_params"),
             wear=build_model(sc, "wear.model", "wear.coefficients"),
-            smoothing=sc["smoothing.method"],
-            smoothing_params=dict(sc["smoothing.params"]),
-            mu=sc["contact.friction"],
-            E=sc["contact.E_GPa"] * 1e9,
-            nu=sc["contact.nu"],
-            material=Material(hardness=brinell_to_pa(sc["wear.rail_hardness_HB"]), density=sc["wear.density_kg_m3"]),
-            scale=sc["wear.coefficient_scale"],
+            smoothing=sc.si.smoothing.method,
+            smoothing_params=dict(sc.si.smoothing.params),
+            mu=sc.si.contact.mu,
+            E=sc.si.contact.E_Pa,
+            nu=sc.si.contact.nu,
+            material=Material(hardness=sc.si.wear.rail_hardness_Pa, density=sc.si.wear.density_kg_m3),
+            scale=sc.si.wear.coefficient_scale,
         )
 
     def references(self) -> dict:
@@ -85,28 +86,28 @@ def unit_passes_per_train(scenario: Scenario, unit_mass: float) -> float:
     850 t over the 240 t unit); the paper's count is 12.9 % more. Counting wheelset passes is the
     physical measure: the wear per wheel pass is computed with the unit's own wheel loads.
     """
-    k = float(scenario["run.unit_passes_per_train"])
-    return k if k > 0 else scenario["run.train_mass_t"] * 1e3 / unit_mass
+    k = scenario.si.run.unit_passes_per_train
+    return k if k > 0 else scenario.si.run.train_mass_kg / unit_mass
 
 
 def passage_parameters(scenario: Scenario) -> dict:
     """The parameters of the scenario's passage model (``dynamics.model``), in its SI units, from the
     scenario keys of :data:`PASSAGE_KEYS`."""
-    fields = PASSAGE_MODELS.parameters(scenario["dynamics.model"])
-    return {p: scenario[key] * f if f is not None else scenario[key]
-            for p, (key, f) in PASSAGE_KEYS.items() if p in fields}
+    dyn = scenario.si.dynamics
+    fields = PASSAGE_MODELS.parameters(dyn.model)
+    return {p: getattr(dyn, p) for p in PASSAGE_KEYS if p in fields}
 
 
 def passage_config(scenario: Scenario, turnout, train, rail_offset_m: float) -> PassageConfig:
     """What every passage of the run shares (SI units), from the scenario, the turnout and the train."""
-    axle_t = scenario["vehicle.axle_load_t"]
-    axle_load = axle_t * 1e3 if axle_t > 0 else train.vehicle.axle_load
-    route, lay = scenario["turnout.route"], turnout.layout
+    si = scenario.si
+    axle_load = si.vehicle.axle_load_kg if si.vehicle.axle_load_kg is not None else train.vehicle.axle_load
+    route, lay = si.turnout.route, turnout.layout
     s = np.arange(lay.route_start, lay.route_end + 0.25, 0.25)  # curvature knots every 0.25 m
     return PassageConfig(
-        route=route, speed_kmh=scenario.speed_kmh, longitudinal=scenario["vehicle.model"],
-        wheel_load_N=axle_load * G_ACC / 2.0, friction=scenario["contact.friction"],
-        E_Pa=scenario["contact.E_GPa"] * 1e9, nu=scenario["contact.nu"], rail_offset_m=rail_offset_m,
+        route=route, speed_kmh=scenario.speed_kmh, longitudinal=si.vehicle.model,
+        wheel_load_N=axle_load * G_ACC / 2.0, friction=si.contact.mu,
+        E_Pa=si.contact.E_Pa, nu=si.contact.nu, rail_offset_m=rail_offset_m,
         route_start_m=lay.route_start, route_end_m=lay.route_end,
         curvature_knots=(s, np.asarray(turnout.curvature(s, route), float)))
 

@@ -22,8 +22,8 @@ DEFAULT_REPORTED = {"straight": "straight_4821", "diverging": "curved_7927"}
 
 def reported_names(scenario: Scenario, turnout) -> list[str]:
     """Reported section names: the scenario's list, or the default of the route."""
-    route = scenario["turnout.route"]
-    names = list(scenario["turnout.report_sections"]) or [DEFAULT_REPORTED[route]]
+    route = scenario.si.turnout.route
+    names = list(scenario.si.turnout.report_sections) or [DEFAULT_REPORTED[route]]
     valid = turnout.design.named_sections
     keep = []
     for n in names:
@@ -80,7 +80,7 @@ def new_section_profile(scenario: Scenario, name: str, component: str | None = N
     machined rail of the section.
     """
 
-    t = load_turnout(scenario["turnout.name"], rail=load_rail(scenario))
+    t = load_turnout(scenario.si.turnout.name, rail=load_rail(scenario))
     sec = t.named_section(name)
     if component is not None:
         if component not in sec.labels:
@@ -93,13 +93,13 @@ def new_section_profile(scenario: Scenario, name: str, component: str | None = N
 def run_sections(scenario: Scenario, turnout) -> tuple[list[SectionState], dict[str, int], np.ndarray]:
     """The worn sections of a run: ``(sections, primary component index, positions)``; the turnout's
     named sections on the route keep their names."""
-    route = scenario["turnout.route"]
+    route = scenario.si.turnout.route
     named = {}
     for n in turnout.design.named_sections:
         x, side = named_position(turnout, n)
         on = "diverging" if turnout.design.named_sections[n].rail == "switch_rail.curved" else "straight"
         if on == route:
             named[(round(x, 6), side)] = n
-    xs = wear_positions(turnout, route, scenario["turnout.section_spacing_mm"] * 1e-3, [k[0] for k in named])
+    xs = wear_positions(turnout, route, scenario.si.turnout.section_spacing_m, [k[0] for k in named])
     sections, primary = build_sections(turnout, route, xs, named)
     return sections, primary, xs
