@@ -9,7 +9,7 @@
    baseline in the same run: the same compiled search followed by the gap functions written in plain
    numpy (masks, ``numpy.interp``, Python loops), with the largest difference of the two gap functions.
 
-Run: ``/work/venv/bin/python benchmarks/bench_contact_geometry.py``.
+Run: ``python benchmarks/bench_contact_geometry.py``.
 """
 
 from __future__ import annotations

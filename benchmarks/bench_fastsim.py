@@ -1,6 +1,6 @@
 """FASTSIM speed on a 40 x 40 elliptic patch: compiled kernel vs a plain numpy implementation.
 
-Run: /work/venv/bin/python benchmarks/bench_fastsim.py
+Run: python benchmarks/bench_fastsim.py
 Prints time per call of (1) the numba kernel with preallocated arrays, (2) the public
 ``Fastsim().solve`` (validation, flexibilities, result object), (3) the batched entry point per
 contact, and (4) a plain numpy FASTSIM (vectorised across strips, marching along x) as the baseline

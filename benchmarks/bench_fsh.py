@@ -1,6 +1,6 @@
 """Full FSH evaluation of one wheel: contact search, semi-Hertz (Kik-Piotrowski) patch, FASTSIM.
 
-Run: /work/venv/bin/python benchmarks/bench_fsh.py
+Run: python benchmarks/bench_fsh.py
 LMA wheel on CHN60 rail (1:40), wheelset shift 3 mm, 62.64 kN. Prints the time of each stage and the
 total per wheel; baseline in the same run: the same chain with the Hertz patch (FH). The paper's FSH
 took 0.12 s per evaluation; target (issue 5): <= 0.5 ms, issue 14: <= 0.25 ms. The contact search

@@ -1,6 +1,6 @@
 """Kalker's exact theory (``kalker_exact``) beside FASTSIM: time per case in the same run, and their ratio.
 
-Run: /work/venv/bin/python benchmarks/bench_kalker_exact.py [--no-csv]
+Run: python benchmarks/bench_kalker_exact.py [--no-csv]
 
 1. The 40 x 40 Hertz creep case: the ellipse a = 6 mm, b = 4 mm of ``bench_fastsim.py`` (N = 62640 N,
    mu = 0.35, xi = 1e-3, eta = 5e-4, phi = 0.3 1/m), as a quadratic contact point: the ``kalker_exact``

@@ -1,6 +1,6 @@
 """Kik-Piotrowski patch: default Hertz-consistent factors vs the published constant eps = 0.55.
 
-Run: /work/venv/bin/python benchmarks/bench_kp_epsilon.py
+Run: python benchmarks/bench_kp_epsilon.py
 Contact points: LMA wheel on the CN18 30 mm switch-rail section (yw = 0, 3, 6, 9 mm) and on CHN60
 (y = 0, 3, 6 mm), 62.64 kN split over the points. Prints the time per patch (40 x 40) of each variant
 and their ratio, measured in the same run (baseline: ``epsilon=0.55``).

@@ -6,7 +6,7 @@ filter. Baselines: ``numpy.convolve`` (a 9-point moving average) and ``scipy.ndi
 
 Run::
 
-    /work/venv/bin/python benchmarks/bench_smoothing.py
+    python benchmarks/bench_smoothing.py
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Usage::
 
-    /work/venv/bin/python benchmarks/bench_sweep.py [--delay-s 1.0] [--analytic]
+    python benchmarks/bench_sweep.py [--delay-s 1.0] [--analytic]
 
 With the physics engine (``turnout_wear.simulation.engine``) present, the cases are real runs at a tiny
 tonnage; otherwise (or with ``--analytic``) the synthetic analytic engine with a CPU-bound delay per

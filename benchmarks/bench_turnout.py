@@ -2,7 +2,7 @@
 pairing computed once (as ``VariableSection`` does) against recomputing the key points on every call,
 and against plain pointwise interpolation. Prints times and ratios measured in the same run.
 
-    /work/venv/bin/python benchmarks/bench_turnout.py
+    python benchmarks/bench_turnout.py
 """
 
 from __future__ import annotations

@@ -2,9 +2,9 @@
 
 Run::
 
-    /work/venv/bin/python docs/s1002_shift_sweep.py                 # 0-10 mm in 0.5 mm, Markdown table
-    /work/venv/bin/python docs/s1002_shift_sweep.py --fine          # + neighbour jumps, 8.5-10 mm in 0.05 mm
-    /work/venv/bin/python docs/s1002_shift_sweep.py --forces        # + creep forces against kalker_exact
+    python docs/s1002_shift_sweep.py                 # 0-10 mm in 0.5 mm, Markdown table
+    python docs/s1002_shift_sweep.py --fine          # + neighbour jumps, 8.5-10 mm in 0.05 mm
+    python docs/s1002_shift_sweep.py --forces        # + creep forces against kalker_exact
 
 The benchmark profiles of CONTACT's Manchester examples (``MBench_S1002_v3.prw``, ``MBench_UIC60_v3.prr``,
 built in as ``S1002`` and ``UIC60``), gauge 1435 mm, flange-back distance 1360 mm, roll solved, the

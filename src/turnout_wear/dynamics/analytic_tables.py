@@ -12,7 +12,7 @@ fallback while measured-profile tables are not available:
   the line through both centres; the rigid solution (roll and height for both wheels touching) is
   solved by Newton's method for each ``y``. No flange: the table covers the tread only.
 
-Layout (see ``notes/interfaces.md``): ``x (nx,)``, ``y (ny,)``, ``roll (nx,ny)``, ``dz (nx,ny)`` and
+Layout (as ``contact.geometry.tables.StackedTables``): ``x (nx,)``, ``y (ny,)``, ``roll (nx,ny)``, ``dz (nx,ny)`` and
 arrays ``(nx, ny, 2, K)`` (side 0 = left, 1 = right; K = 3 slots) ``active, y_wheel, y_rail, z_rail,
 angle, rolling_radius, gap, A, B, rail_index``. Rails are placed with their reference points at
 ``+-b0`` (the nominal rolling circles), not at the real gauge; that is immaterial for these shapes.
