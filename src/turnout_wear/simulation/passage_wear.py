@@ -22,8 +22,8 @@ import time
 
 import numpy as np
 
+from turnout_wear.contact import mechanics
 from turnout_wear.contact.geometry import contact_points
-from turnout_wear.contact.mechanics import solve_point
 from turnout_wear.wear import patch_wear, wear_depth_on_profile
 
 
@@ -91,7 +91,7 @@ def wheelset_wear(models, wheelset, normal_patch, track, pair, wp_pair, depth, t
                 patch, fell_back = normal_patch(cp, N)
             if fell_back:  # Hertz where the run's model cannot build the patch
                 info["normal_fallback"] = info.get("normal_fallback", 0) + 1
-            sol = solve_point(cp, N, xi, eta, phi, m.mu, m.normal, m.tangential, m.E, m.nu, wp.V, patch=patch)
+            sol = mechanics.solve_point(cp, N, xi, eta, phi, m.mu, m.normal, m.tangential, m.E, m.nu, wp.V, patch=patch)
             patches.append((cp, sol.patch, sol.forces))
         timings["contact"] += time.perf_counter() - t0
         t0 = time.perf_counter()

@@ -223,15 +223,22 @@ def test_rigid_bogie_static_equilibrium_carries_its_weight(train):
     assert ds["Q_static_N"].sum().item() == pytest.approx(W, rel=1e-4)
 
 
-def test_static_equilibrium_falls_back_to_damped_newton_and_reports_both(train):
+def test_static_equilibrium_falls_back_to_damped_newton_and_reports_both(train, monkeypatch):
     """Plain Newton stopped after one iteration cannot converge; the damped fallback runs from the same
-    start, and when it too runs out of iterations the typed error names both. With enough iterations
-    both reach the same equilibrium (the damped step is the Newton step where the residual falls)."""
+    start, and when it too runs out of iterations (and the last fallback, letting the standing train
+    settle, is switched off) the typed error names both. With enough iterations both reach the same
+    equilibrium (the damped step is the Newton step where the residual falls)."""
+    from turnout_wear.dynamics import simulate as S
     from turnout_wear.dynamics.simulate import static_equilibrium
     from turnout_wear.errors import ConvergenceError
 
     tab = conical_tables(LAM, y=np.arange(-0.03, 0.0301, 0.001))
     sys_ = build_rig(train.vehicle, tab, 8.0, layout="rigid_bogie", extra_load=60e3)
-    with pytest.raises(ConvergenceError, match="1 Newton and 4 damped Newton iterations"):
-        static_equilibrium(sys_, max_iter=1)
+    with monkeypatch.context() as m:
+        m.setattr(S, "_settle_at_rest", lambda sys_, Y, s0: None)
+        with pytest.raises(ConvergenceError, match="1 Newton and 4 damped Newton iterations"):
+            static_equilibrium(sys_, max_iter=1)
+    # with the last fallback the rig comes to rest: finite, velocities zero
+    Y = static_equilibrium(sys_, max_iter=1)
+    assert np.all(np.isfinite(Y)) and np.all(Y[sys_.nq:2 * sys_.nq] == 0.0)
     assert np.allclose(static_equilibrium(sys_, max_iter=30), static_equilibrium(sys_), atol=1e-12)
