@@ -84,7 +84,7 @@ def test_the_registries_know_their_scenario_keys():
 
     for name in PASSAGE_MODELS:
         for p in PASSAGE_MODELS.parameters(name):
-            key = PASSAGE_KEYS[p][0]
+            key = PASSAGE_KEYS[p]
             assert key.partition(".")[2] in SCHEMA[key.partition(".")[0]], (name, p)
 
 

@@ -23,15 +23,15 @@ from turnout_wear.simulation.scenario import Scenario, build_model, model_parame
 from turnout_wear.smoothing import SMOOTHERS
 from turnout_wear.wear import Material
 
-#: Parameter of a passage model -> (the scenario key it is read from, as a field of ``Scenario.si.dynamics``;
-#: the factor to its SI unit, applied by :mod:`turnout_wear.simulation.config`, or None).
+#: Parameter of a passage model -> the scenario key it is read from (its value in SI units is the
+#: field of the same name of ``Scenario.si.dynamics``, :mod:`turnout_wear.simulation.config`).
 PASSAGE_KEYS = {
-    "lateral_spread_m": ("dynamics.lateral_spread_mm", 1e-3),
-    "irregularity": ("dynamics.irregularity", None),
-    "realisations": ("dynamics.realisations", None),
-    "seed": ("dynamics.seed", None),
-    "creep_law": ("dynamics.creep_law", None),
-    "time_step_s": ("dynamics.time_step_s", None),
+    "lateral_spread_m": "dynamics.lateral_spread_mm",
+    "irregularity": "dynamics.irregularity",
+    "realisations": "dynamics.realisations",
+    "seed": "dynamics.seed",
+    "creep_law": "dynamics.creep_law",
+    "time_step_s": "dynamics.time_step_s",
 }
 
 

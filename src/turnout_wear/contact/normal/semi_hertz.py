@@ -159,38 +159,15 @@ _DTHETA6 = math.pi * _GL6_T * _GL6_W
 
 
 @numba.njit(cache=True)
-def _strips(ys, gv, qa, ylo, yhi, ns):  # pragma: no cover - compiled
-    """``ns`` uniform strips on ``[ylo, yhi]`` with ``a_j^2 = qa(y_j) gv(y_j)`` (linear in the samples
-    ``ys``, zero where ``gv <= 0``).
+def _strips_capped(ys, gv, qa, h, A, dcap, ylo, yhi, ns):  # pragma: no cover - compiled
+    """``ns`` uniform strips on ``[ylo, yhi]`` with ``a_j^2 = min(qa gv, (dcap - h) / A)`` at every strip
+    centre (all four interpolated linearly in the samples ``ys``; zero where ``gv <= 0``): no strip
+    reaches beyond the rigid overlap region at the approach ``dcap`` (``dcap = inf``: no cap, the
+    virtual-penetration strips ``a_j^2 = qa gv``).
 
     Returns ``(y, dy, a, num)``: strip centres, width, half-lengths and ``num = int int sqrt(a^2 - x^2)
     dA = sum pi a_j^2 / 2 dy``.
     """
-    n = ys.shape[0]
-    y = np.zeros(ns)
-    a = np.zeros(ns)
-    dy = (yhi - ylo) / ns
-    num = 0.0
-    k = 0
-    for j in range(ns):
-        yj = ylo + (j + 0.5) * dy
-        y[j] = yj
-        while k < n - 2 and ys[k + 1] < yj:
-            k += 1
-        f = (yj - ys[k]) / (ys[k + 1] - ys[k])
-        gj = gv[k] + f * (gv[k + 1] - gv[k])
-        qj = qa[k] + f * (qa[k + 1] - qa[k])
-        aj = np.sqrt(max(gj, 0.0) * qj)
-        a[j] = aj
-        num += 0.5 * np.pi * aj * aj * dy
-    return y, dy, a, num
-
-
-@numba.njit(cache=True)
-def _strips_capped(ys, gv, qa, h, A, dcap, ylo, yhi, ns):  # pragma: no cover - compiled
-    """:func:`_strips` with ``a_j^2 = min(qa gv, (dcap - h) / A)`` at every strip centre (all four
-    interpolated linearly in the samples): no strip reaches beyond the rigid overlap region at the
-    approach ``dcap``."""
     n = ys.shape[0]
     y = np.zeros(ns)
     a = np.zeros(ns)
@@ -263,7 +240,7 @@ def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no 
     """Strips of the connected region ``gv > 0`` around sample ``i0``: ``a_j^2 = qa(y_j) gv(y_j)``.
 
     Returns ``(y, dy, a, num, den)`` with ``num = int int sqrt(a^2 - x^2)`` and ``den`` the same over
-    ``r = sqrt(x^2 + (y - y0)^2)`` (:func:`_strips`, :func:`_den_at`).
+    ``r = sqrt(x^2 + (y - y0)^2)`` (:func:`_strips_capped`, :func:`_den_at`).
     """
     n = ys.shape[0]
     if gv[i0] <= 0.0:
@@ -276,7 +253,8 @@ def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no 
         hi += 1
     ylo = ys[lo] if lo == 0 else ys[lo - 1] + (ys[lo] - ys[lo - 1]) * gv[lo - 1] / (gv[lo - 1] - gv[lo])
     yhi = ys[hi] if hi == n - 1 else ys[hi] + (ys[hi + 1] - ys[hi]) * gv[hi] / (gv[hi] - gv[hi + 1])
-    y, dy, a, num = _strips(ys, gv, qa, ylo, yhi, ns)
+    # uncapped: (inf - h) / 1 leaves qa gv as the minimum
+    y, dy, a, num = _strips_capped(ys, gv, qa, gv, np.ones(n), np.inf, ylo, yhi, ns)
     yev = np.empty(1)
     yev[0] = y0
     den = _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta)
