@@ -15,14 +15,33 @@ pytestmark = pytest.mark.slow
 EXE = [sys.executable, "-m", "turnout_wear.cli.main"]
 
 
+PROGRESS: list[tuple[float, object]] = []
+
+
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("run_info") / "r"
     run_scenario(default_scenario().with_overrides({
         "dynamics.model": "quasi_static", "run.tonnage_Mt": 1.0, "run.snapshot_every_Mt": 0.5,
         "turnout.section_spacing_mm": 4000.0,
-    }), out)
+    }), out, progress=lambda t, n: PROGRESS.append((t, n)))
     return out
+
+
+def test_progress_says_what_the_run_does_within_each_update(run_dir):
+    texts = [n for _, n in PROGRESS if isinstance(n, str)]
+    assert texts[0] == "building the turnout sections" and texts[1].startswith("first passage: compiling")
+    updates = [(t, n) for t, n in PROGRESS if not isinstance(n, str)]
+    assert [n for _, n in updates] == list(range(1, len(updates) + 1)) and updates[-1][0] == pytest.approx(1.0)
+    # before every update the positions of the passage are counted up to all of them
+    i_prev = 0
+    for t, n in updates:
+        i = PROGRESS.index((t, n))
+        done = [x for _, x in PROGRESS[i_prev:i] if isinstance(x, str) and x.startswith("contact and wear")]
+        assert done and done[-1].endswith("done")
+        k, of = done[-1].split("positions ")[1].split(" done")[0].split(" of ")
+        assert k == of
+        i_prev = i
 
 
 def _cli(*args):

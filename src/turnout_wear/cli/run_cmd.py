@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 from pathlib import Path
 
 import click
@@ -27,18 +28,41 @@ def _progress_bar(total_Mt: float, desc: str):
     from tqdm.auto import tqdm
 
     bar = tqdm(total=round(total_Mt, 6), desc=desc, unit="Mt", bar_format=(
-        "{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} Mt [{elapsed}<{remaining}]{postfix}"))
+        "{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} Mt [{elapsed}]{postfix}"))
+    marks: list[tuple[float, float]] = []  # (time, tonnage) after each update
+    state = {"updates": "", "eta": ""}
+
+    def show(doing: str = "") -> None:
+        parts = [p for p in (state["updates"], doing, state["eta"]) if p]
+        bar.set_postfix_str(", ".join(parts))
+        bar.refresh()
 
     def update(tonnage: float, n_updates: int | str) -> None:
         """Progress after a profile update, or (``n_updates`` a string) what the run is doing now."""
         if isinstance(n_updates, str):
-            bar.set_postfix_str(n_updates)
-        else:
-            bar.n = round(min(tonnage, total_Mt), 6)
-            bar.set_postfix_str(f"{n_updates} updates")
-        bar.refresh()
+            show(n_updates)
+            return
+        bar.n = round(min(tonnage, total_Mt), 6)
+        marks.append((time.perf_counter(), tonnage))
+        state["updates"] = f"{n_updates} updates"
+        state["eta"] = _eta(marks, total_Mt, bar.start_t)
+        show()
 
     return bar, update
+
+
+def _eta(marks: list[tuple[float, float]], total_Mt: float, start: float) -> str:
+    """Time left, from the measured rate of the updates after the first (the first also compiles and
+    builds the route's tables), or of the first alone while it is the only one."""
+    (t1, m1), (tn, mn) = marks[0], marks[-1]
+    if len(marks) > 1 and mn > m1:
+        rate = (mn - m1) / (tn - t1)
+    elif mn > 0:
+        rate = mn / max(tn - start, 1e-9)
+    else:
+        return ""
+    left = max(total_Mt - mn, 0.0) / rate
+    return f"ETA {int(left // 60)}:{int(left % 60):02d}"
 
 
 @click.command("run")

@@ -188,7 +188,49 @@ def _apply(f, fbox, b, box, rx, ry, rz, Fx, Fy, Fz):  # pragma: no cover - compi
 
 
 @nb.njit(cache=True)
-def _elements(q, qd, s_mx, ds_mx, bod, ele_i, ele_f, f, fbox, kap_s, kap_v, s_b, V, scr):  # pragma: no cover
+def element_points(ele_i, ele_f):  # pragma: no cover - compiled
+    """The distinct attachment points of the elements: body ``pt_b[p]`` at longitudinal offset
+    ``pt_d[p]`` (m), and per element the points of its ends ``e_pt[e] = (p_a, p_b)`` (-1: ground).
+
+    Several elements share a point (the springs and dampers of one suspension node, both sides of a
+    body at one offset): 150 distinct points for the 406 element ends of the 4-car unit, so that the
+    track offsets (:func:`track_offset`, the larger part of the elements' cost on a curved route) are
+    evaluated once per point, with the same arguments and therefore the same values as per end.
+    """
+    n = ele_i.shape[0]
+    pt_b = np.empty(2 * n, dtype=np.int64)
+    pt_d = np.empty(2 * n)
+    e_pt = np.full((n, 2), -1, dtype=np.int64)
+    n_pt = 0
+    for e in range(n):
+        for end in range(2):
+            b = ele_i[e, E_A + end]
+            if b < 0:
+                continue
+            d = ele_f[e, 3 * end]
+            p = -1
+            for j in range(n_pt):
+                if pt_b[j] == b and pt_d[j] == d:
+                    p = j
+                    break
+            if p < 0:
+                p = n_pt
+                pt_b[p] = b
+                pt_d[p] = d
+                n_pt += 1
+            e_pt[e, end] = p
+    return pt_b[:n_pt].copy(), pt_d[:n_pt].copy(), e_pt
+
+
+@nb.njit(cache=True)
+def _point_offsets(pt_b, pt_d, kap_s, kap_v, s_b, poff):  # pragma: no cover - compiled
+    """Track offset and its rate (:func:`track_offset`) at every distinct attachment point."""
+    for p in range(pt_b.shape[0]):
+        poff[p, 0], poff[p, 1] = track_offset(kap_s, kap_v, s_b[pt_b[p]], pt_d[p])
+
+
+@nb.njit(cache=True)
+def _elements(q, qd, s_mx, ds_mx, bod, ele_i, ele_f, f, fbox, e_pt, poff, V, scr):  # pragma: no cover
     nb6 = 6 * bod.shape[0]
     for e in range(ele_i.shape[0]):
         a = ele_i[e, E_A]
@@ -202,8 +244,10 @@ def _elements(q, qd, s_mx, ds_mx, bod, ele_i, ele_f, f, fbox, kap_s, kap_v, s_b,
         rbx = ele_f[e, 3]
         rby = ele_f[e, 4]
         rbz = ele_f[e, 5]
-        oa, doa = track_offset(kap_s, kap_v, s_b[a], rax) if a >= 0 else (0.0, 0.0)
-        ob, dob = track_offset(kap_s, kap_v, s_b[b], rbx) if b >= 0 else (0.0, 0.0)
+        pa = e_pt[e, 0]
+        pb = e_pt[e, 1]
+        oa, doa = (poff[pa, 0], poff[pa, 1]) if a >= 0 else (0.0, 0.0)
+        ob, dob = (poff[pb, 0], poff[pb, 1]) if b >= 0 else (0.0, 0.0)
         uax, uay, uaz, vax, vay, vaz = _point(q, qd, nb6, a, boxa, rax, ray, raz, oa, doa, V)
         ubx, uby, ubz, vbx, vby, vbz = _point(q, qd, nb6, b, boxb, rbx, rby, rbz, ob, dob, V)
         Fx = 0.0
@@ -591,8 +635,10 @@ def _contacts(q, qd, bod, ws_i, par, kap_b, s_b, tx, ty, troll, tdz, tab, ktab, 
 
 @nb.njit(cache=True)
 def rhs(t, Y, dY, bod, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-        tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr):  # pragma: no cover
-    """Time derivative ``dY`` of the state ``Y`` at time ``t`` (writes contact records to ``cdat``)."""
+        tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr,
+        pt_b, pt_d, e_pt, poff):  # pragma: no cover
+    """Time derivative ``dY`` of the state ``Y`` at time ``t`` (writes contact records to ``cdat``;
+    ``pt_b, pt_d, e_pt`` from :func:`element_points`, ``poff`` their work array)."""
     nbod = bod.shape[0]
     nbox = fbox.shape[0]
     nq = 6 * nbod + nbox
@@ -619,7 +665,8 @@ def rhs(t, Y, dY, bod, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
         psi_abs = qd[6 * bw + 5] + V * kap_b[bw]
         f[bw, 3] += Iy * Om * psi_abs
         f[bw, 5] -= Iy * Om * qd[6 * bw + 3]
-    _elements(q, qd, s_mx, ds_mx, bod, ele_i, ele_f, f, fbox, kap_s, kap_v, s_b, V, scr)
+    _point_offsets(pt_b, pt_d, kap_s, kap_v, s_b, poff)
+    _elements(q, qd, s_mx, ds_mx, bod, ele_i, ele_f, f, fbox, e_pt, poff, V, scr)
     _contacts(q, qd, bod, ws_i, par, kap_b, s_b, tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, cdat, wdat, flags, scr)
     for i in range(nq):
         dY[i] = qd[i]
@@ -631,10 +678,12 @@ def rhs(t, Y, dY, bod, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
 
 @nb.njit(cache=True)
 def rhs_full(t, Y, dY, bod, boxI, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-             tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr):  # pragma: no cover
+             tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr,
+             pt_b, pt_d, e_pt, poff):  # pragma: no cover
     """:func:`rhs` plus the axle-box pitch accelerations (inverse box inertias ``boxI``)."""
     nq = rhs(t, Y, dY, bod, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-             tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr)
+             tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr,
+             pt_b, pt_d, e_pt, poff)
     nb6 = 6 * bod.shape[0]
     for i in range(fbox.shape[0]):
         dY[nq + nb6 + i] = fbox[i] * boxI[i]
@@ -671,13 +720,16 @@ def run_rk4(Y, t0, dt, nsteps, rec_every, rec_t, rec_q, rec_acc, rec_c, rec_w, r
     wscr = np.zeros((nws, 2, 2))
     flags = np.zeros(2, dtype=np.int64)
     scr = np.zeros(SCR_CONTACT + 10 * tab.shape[3])
+    pt_b, pt_d, e_pt = element_points(ele_i, ele_f)
+    poff = np.empty((pt_b.shape[0], 2))
     nq_body = 6 * nbod
     t = t0
     nrec = 0
     tloss = par[P_TLOSS]
     for step in range(nsteps):
         rhs_full(t, Y, k1, bod, boxI, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr)
+                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr,
+                 pt_b, pt_d, e_pt, poff)
         if flags[0] != 0:
             event[0] = flags[0]
             event[1] = flags[1]
@@ -709,15 +761,18 @@ def run_rk4(Y, t0, dt, nsteps, rec_every, rec_t, rec_q, rec_acc, rec_c, rec_w, r
         for i in range(n):
             Yt[i] = Y[i] + 0.5 * dt * k1[i]
         rhs_full(t + 0.5 * dt, Yt, k2, bod, boxI, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cscr, wscr, flags, scr)
+                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cscr, wscr, flags, scr,
+                 pt_b, pt_d, e_pt, poff)
         for i in range(n):
             Yt[i] = Y[i] + 0.5 * dt * k2[i]
         rhs_full(t + 0.5 * dt, Yt, k3, bod, boxI, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cscr, wscr, flags, scr)
+                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cscr, wscr, flags, scr,
+                 pt_b, pt_d, e_pt, poff)
         for i in range(n):
             Yt[i] = Y[i] + dt * k3[i]
         rhs_full(t + dt, Yt, k4, bod, boxI, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cscr, wscr, flags, scr)
+                 tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cscr, wscr, flags, scr,
+                 pt_b, pt_d, e_pt, poff)
         flags[0] = 0
         finite = True
         for i in range(n):
@@ -751,6 +806,9 @@ def rhs_once(t, Y, bod, boxI, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
     wdat = np.zeros((nws, 2, 2))
     flags = np.zeros(2, dtype=np.int64)
     scr = np.zeros(SCR_CONTACT + 10 * tab.shape[3])
+    pt_b, pt_d, e_pt = element_points(ele_i, ele_f)
+    poff = np.empty((pt_b.shape[0], 2))
     rhs_full(t, Y, dY, bod, boxI, ele_i, ele_f, ws_i, fext, par, kap_s, kap_v, s0,
-             tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr)
+             tx, ty, troll, tdz, tab, ktab, irr_x, irr, f, fbox, kap_b, dkap_b, s_b, cdat, wdat, flags, scr,
+             pt_b, pt_d, e_pt, poff)
     return dY, cdat, wdat

@@ -106,8 +106,9 @@ def run_scenario(
     force, resume : bool
         Overwrite an existing run / continue an interrupted one.
     progress : callable, optional
-        ``progress(tonnage_Mt, n_updates)`` after every profile update; before the first one
-        ``progress(0.0, text)`` says what the run is preparing (``text`` a string).
+        ``progress(tonnage_Mt, n_updates)`` after every profile update; ``progress(tonnage_Mt, text)``
+        (``text`` a string) says what the run is doing now: preparing, then within each update the
+        passages, contact tables and positions done (``tonnage_Mt`` the tonnage reached so far).
     engine_factory : callable, optional
         ``engine_factory(scenario, workers=n) -> RunSetup``; default
         :func:`turnout_wear.simulation.engine.build_run`.
@@ -201,6 +202,20 @@ def _record_failure(out: Path, err: BaseException) -> None:
             pass
 
 
+def _progress_with_status(progress: Callable, engine) -> Callable:
+    """``progress`` for the loop, with the engine's :attr:`~turnout_wear.simulation.engine.WearEngine.status`
+    texts passed on at the tonnage reached (engines without a ``status`` say nothing within updates)."""
+    reached = [0.0]
+
+    def on_update(tonnage: float, n_updates) -> None:
+        reached[0] = tonnage
+        progress(tonnage, n_updates)
+
+    if hasattr(engine, "status"):
+        engine.status = lambda text: progress(reached[0], text)
+    return on_update
+
+
 def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, workers: int = 1,
                 keep_checkpoint: bool = False) -> dict:
     """The run itself, with the lock held and the directory prepared (:func:`_prepare_dir`)."""
@@ -220,6 +235,7 @@ def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, wor
     if progress is not None:
         # the first passage compiles or loads the numba kernels and builds the route's contact tables
         progress(0.0, "first passage: compiling kernels (first run on a machine) and building contact tables")
+        progress = _progress_with_status(progress, setup.engine)
     (out / "run.json").write_text(json.dumps({"status": "running", "version": __version__}))
     result = run_loop(
         setup.engine,

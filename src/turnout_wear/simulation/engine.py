@@ -91,6 +91,9 @@ class WearEngine:
     last_records : PassageRecords or None
         What the passage model gave in the last call (seeds, and the dynamics' record of a multibody
         passage).
+    status : callable or None
+        ``status(text)`` says what a call is doing, e.g. "passages 2 of 4 done" (progress
+        bars); it is called in this process only and changes no result.
     """
 
     def __init__(self, passage, inputs: PassageInputs, models: Models, turnout, mass_factor: float,
@@ -102,6 +105,7 @@ class WearEngine:
         self.mass_factor = mass_factor
         self.workers = int(workers)
         self.last_records = None
+        self.status = None
         self._curvature: dict[float, float] = {}
 
     @property
@@ -112,9 +116,17 @@ class WearEngine:
     def wheelset(self):
         return self.inputs.wheelset
 
-    def map(self, fn, items) -> list:
-        """``[fn(item) for item in items]`` shared among :attr:`workers` processes."""
-        return fork_map(fn, items, self.workers)
+    def map(self, fn, items, label: str | None = None) -> list:
+        """``[fn(item) for item in items]`` shared among :attr:`workers` processes; with a ``label`` and a
+        :attr:`status`, says "<label> k of n done" as the items finish (``label`` plural)."""
+        on_done = None
+        if label is not None and self.status is not None:
+            status = self.status
+
+            def on_done(k: int, n: int) -> None:
+                status(f"{label} {k} of {n} done")
+
+        return fork_map(fn, items, self.workers, on_done=on_done)
 
     def passage_sections(self, sections: list[SectionState]):
         """``(by_x, sections of the passage model)``: position -> {side: SectionState}, and per position
@@ -180,7 +192,7 @@ class WearEngine:
 
         t0 = time.perf_counter()
         cpu = {"contact": 0.0, "wear": 0.0}
-        for d, t, inf in self.map(wear_at, range(len(psecs))):
+        for d, t, inf in self.map(wear_at, range(len(psecs)), label="contact and wear, positions"):
             depth.update(d)
             for k, v in t.items():
                 cpu[k] += v

@@ -19,7 +19,7 @@ import gc
 import multiprocessing
 import os
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
 #: Largest number of workers chosen automatically (the machines this runs on have 2-8 cores; beyond
@@ -71,7 +71,8 @@ def _run_chunk(index: int) -> list:
     return [fn(item) for item in parts[index]]
 
 
-def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int) -> list:
+def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int,
+             on_done: Callable[[int, int], None] | None = None) -> list:
     """``[fn(item) for item in items]``, with the items shared among ``workers`` processes.
 
     Parameters
@@ -82,6 +83,9 @@ def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int) -> li
         The inputs, in order.
     workers : int
         Number of processes, the caller included (1: serial).
+    on_done : callable, optional
+        ``on_done(k, n)`` in the calling process whenever items have finished: after each of its own
+        items, and when a worker's chunk comes back (``k`` items of ``n`` done; for progress).
 
     Returns
     -------
@@ -90,9 +94,21 @@ def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int) -> li
     """
     global _TASK
     items = list(items)
-    if workers <= 1 or len(items) < 2 or not can_fork():
-        return [fn(item) for item in items]
-    parts = [[items[i] for i in r] for r in chunks(len(items), workers)]
+    n = len(items)
+
+    def own(part: list) -> list:
+        out = []
+        for item in part:
+            out.append(fn(item))
+            if on_done is not None:
+                done[0] += 1
+                on_done(done[0], n)
+        return out
+
+    done = [0]
+    if workers <= 1 or n < 2 or not can_fork():
+        return own(items)
+    parts = [[items[i] for i in r] for r in chunks(n, workers)]
     _TASK = (fn, parts)
     # objects alive now are never collected in the workers: the collector would otherwise write to
     # every object header and copy the parent's memory page by page (copy-on-write)
@@ -101,7 +117,11 @@ def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int) -> li
         ctx = multiprocessing.get_context("fork")
         with ProcessPoolExecutor(max_workers=len(parts) - 1, mp_context=ctx) as pool:
             futures = [pool.submit(_run_chunk, i) for i in range(1, len(parts))]
-            first = [fn(item) for item in parts[0]]
+            first = own(parts[0])
+            if on_done is not None:
+                for f in as_completed(futures):
+                    done[0] += len(f.result())
+                    on_done(done[0], n)
             rest = [f.result() for f in futures]
     finally:
         _TASK = None

@@ -52,6 +52,17 @@ def test_fork_map_takes_closures_and_raises_worker_errors():
         fork_map(boom, [0, 1, 2, 3], 2)
 
 
+def test_fork_map_reports_the_items_done_in_the_calling_process():
+    for workers in (1, 2, 3):
+        seen: list[tuple[int, int]] = []
+        out = fork_map(lambda x: 2 * x, range(7), workers, on_done=lambda k, n, seen=seen: seen.append((k, n)))
+        assert out == [2 * x for x in range(7)]
+        ks = [k for k, _ in seen]
+        assert ks == sorted(ks) and ks[-1] == 7 and {n for _, n in seen} == {7}
+        parts = chunks(7, workers)
+        assert len(seen) == len(parts[0]) + len(parts) - 1  # each own item, then each worker's chunk
+
+
 def test_worker_counts_are_checked():
     assert check_workers(0) == default_workers() >= 1
     assert check_workers(None) == default_workers()
@@ -102,11 +113,15 @@ def test_realisations_run_in_parallel_bit_identical():
     eng = setup.engine
     psecs = eng.passage_sections(setup.sections)[1]
     runs = {}
+    said = []
     for w in (1, 2):
         eng.workers = w
+        # progress texts in the parallel run only: they must not change a record
+        eng.status = said.append if w == 2 else None
         recs = eng.passage.passes(eng.inputs, psecs, update_index=3, map_fn=eng.map)
         runs[w] = (recs.wheels, list(recs.seeds))
     assert runs[1][1] == runs[2][1] and len(runs[1][1]) == 2 and runs[1][1][0] != runs[1][1][1]
+    assert [t for t in said if t.startswith("passages")] == ["passages 1 of 2 done", "passages 2 of 2 done"]
 
     def flat(recs):
         return [(wp.wheel, wp.y, wp.psi, wp.V, wp.weight, tuple((c.N, c.xi, c.eta, c.phi) for c in wp.contacts))

@@ -23,8 +23,9 @@ The interface of a passage model (the registry's ``requires``)::
            map_fn=None) -> PassageRecords
 
 ``update_index`` is the number of profile updates before this call (a model that varies its passages
-derives its seeds from it); ``map_fn(fn, items) -> list`` computes independent pieces (sections,
-realisations), e.g. in parallel processes, with results bit-identical to the serial map.
+derives its seeds from it); ``map_fn(fn, items, label=None) -> list`` computes independent pieces
+(sections, realisations), e.g. in parallel processes, with results bit-identical to the serial map;
+``label`` names the items for progress ("passages", "contact tables") and changes nothing else.
 """
 
 from __future__ import annotations

@@ -40,6 +40,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import ClassVar
 
 import numpy as np
@@ -132,7 +133,8 @@ class MultibodyPassage:
     def tables(inputs: PassageInputs, sections: Sequence[PassageSection], map_fn=None):
         """Contact tables along the whole route on the current sections
         (:meth:`~turnout_wear.contact.geometry.route_tables.RouteTables.stacked`)."""
-        return inputs.route_tables.stacked([(s.x_m, s.track, s.labels) for s in sections], map_fn=map_fn)
+        labelled = None if map_fn is None else partial(map_fn, label="contact tables")
+        return inputs.route_tables.stacked([(s.x_m, s.track, s.labels) for s in sections], map_fn=labelled)
 
     def passes(self, inputs: PassageInputs, sections: Sequence[PassageSection], update_index: int = 0,
                map_fn=None) -> PassageRecords:
@@ -146,7 +148,8 @@ class MultibodyPassage:
         update_index : int
             Profile updates before this one: selects the irregularity realisations (seeds).
         map_fn : callable, optional
-            ``map_fn(fn, items) -> list`` for the tables of the sections and the realisations.
+            ``map_fn(fn, items, label=None) -> list`` for the tables of the sections and the
+            realisations (``label``: "contact tables", "passages"; for progress only).
 
         Returns
         -------
@@ -162,7 +165,7 @@ class MultibodyPassage:
 
         # the realisations are independent passages: one per process (each result is what a serial
         # loop computes, so the records are bit-identical for any number of workers)
-        done = list(map_fn(one, range(n))) if map_fn is not None else [one(r) for r in range(n)]
+        done = list(map_fn(one, range(n), label="passages")) if map_fn is not None else [one(r) for r in range(n)]
         out: list[list] = [[] for _ in sections]
         seeds, result = [], None
         for recs, seed, res in done:
