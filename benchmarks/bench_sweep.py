@@ -4,9 +4,9 @@ Usage::
 
     python benchmarks/bench_sweep.py [--delay-s 1.0] [--analytic]
 
-With the physics engine (``turnout_wear.simulation.engine``) present, the cases are real runs at a tiny
-tonnage; otherwise (or with ``--analytic``) the synthetic analytic engine with a CPU-bound delay per
-passage computation (:mod:`turnout_wear.simulation._analytic`). The script says which. For each worker
+The cases are real runs of the physics engine at a small tonnage (quasi-static passages); with
+``--analytic`` the synthetic analytic engine with a CPU-bound delay per passage computation
+(:mod:`turnout_wear.simulation._analytic`) instead. The script says which. For each worker
 count it starts a fresh ``LocalCluster`` (processes, one thread each) and times the sweep on it, cold
 workers included (their imports and warm-up are part of a real sweep), and separately the cluster
 start. Goal: a speed-up of at least 1.7x with 2 workers on 2 cores.
@@ -15,7 +15,6 @@ start. Goal: a speed-up of at least 1.7x with 2 workers on 2 cores.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import logging
 import os
 import tempfile
@@ -69,18 +68,16 @@ def time_sweep(sweep, n_workers: int, engine_factory) -> tuple[float, float, lis
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--delay-s", type=float, default=1.0, help="analytic engine: CPU seconds per passage call")
-    ap.add_argument("--analytic", action="store_true", help="use the analytic engine even if the real one exists")
+    ap.add_argument("--analytic", action="store_true", help="the synthetic analytic engine instead of the physics")
     args = ap.parse_args()
-    real = importlib.util.find_spec("turnout_wear.simulation.engine") is not None and not args.analytic
-    if real:
+    if not args.analytic:
         sweep, factory = parse_sweep(REAL_SWEEP), None
         print("engine: the physics engine (turnout_wear.simulation.engine), quasi_static passages, 1.5 Mt per case")
     else:
         from turnout_wear.simulation._analytic import AnalyticFactory
 
         sweep, factory = parse_sweep(ANALYTIC_SWEEP), AnalyticFactory(delay_s=args.delay_s)
-        why = "--analytic given" if args.analytic else "turnout_wear.simulation.engine not present"
-        print(f"engine: synthetic analytic engine with {args.delay_s:g} s CPU per passage call ({why})")
+        print(f"engine: synthetic analytic engine with {args.delay_s:g} s CPU per passage call")
     print(f"cases: {len(sweep.cases)}; CPUs available: {len(os.sched_getaffinity(0))}; "
           f"load average: {os.getloadavg()[0]:.2f}")
     results = {}

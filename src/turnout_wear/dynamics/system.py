@@ -29,7 +29,8 @@ MODELS = ("traction", "traditional")
 
 @dataclass
 class System:
-    """Everything the kernel needs, plus labels. Arrays are owned by the system (do not share)."""
+    """Everything the kernel needs, plus labels. The table arrays (``tx, ty, troll, tdz, tab``) may be
+    shared with other systems built from the same tables (:func:`_table_arrays`): do not write to them."""
 
     bod: np.ndarray
     boxI: np.ndarray
@@ -146,7 +147,23 @@ def slot_mode(tables) -> float:
     return float(K.SLOTS_CONSISTENT if bool(getattr(tables, "consistent_slots", False)) else K.SLOTS_PER_NODE)
 
 
+#: The last packed tables: ``(tables, E, nu, arrays)``. The realisations of one update run on the same
+#: table object, and packing the route's 532 x 61 x 2 x 4 table costs about 0.2 s per passage; the
+#: kernel only reads the arrays, so systems built from the same tables share them.
+_LAST_PACKED: list = []
+
+
 def _table_arrays(tables, E, nu):
+    """The kernel's arrays of a ``StackedTables`` (:func:`_pack_tables`), reused for the same table
+    object and material as the last call."""
+    if _LAST_PACKED and _LAST_PACKED[0] is tables and _LAST_PACKED[1] == E and _LAST_PACKED[2] == nu:
+        return _LAST_PACKED[3]
+    arrays = _pack_tables(tables, E, nu)
+    _LAST_PACKED[:] = [tables, E, nu, arrays]
+    return arrays
+
+
+def _pack_tables(tables, E, nu):
     """Pack a ``StackedTables`` (any object with its fields) into the kernel's arrays."""
     tx = np.ascontiguousarray(np.asarray(tables.x, float))
     ty = np.ascontiguousarray(np.asarray(tables.y, float))

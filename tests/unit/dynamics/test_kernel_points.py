@@ -51,3 +51,18 @@ def test_point_offsets_equal_the_offsets_of_each_end():
             if b >= 0:
                 want = K.track_offset(s.kap_s, s.kap_v, s_b[b], s.ele_f[e, 3 * end])
                 assert tuple(poff[e_pt[e, end]]) == want
+
+
+def test_systems_on_the_same_tables_share_packed_arrays_equal_to_a_fresh_pack():
+    from turnout_wear.dynamics.system import _pack_tables, _table_arrays
+
+    tables = conical_tables(0.05, y=np.array([-0.03, 0.03]))
+    first = _table_arrays(tables, 206e9, 0.3)
+    again = _table_arrays(tables, 206e9, 0.3)
+    fresh = _pack_tables(tables, 206e9, 0.3)
+    assert all(a is b for a, b in zip(first, again, strict=True))
+    assert all(np.array_equal(a, b) for a, b in zip(first, fresh, strict=True))
+    # another material is packed anew: the Hertz constant C_H scales with E / (1 - nu^2)
+    other = _table_arrays(tables, 2 * 206e9, 0.3)
+    act = first[4][..., K.F_ACTIVE] > 0
+    np.testing.assert_allclose(other[4][..., K.F_CH][act], 2 * first[4][..., K.F_CH][act], rtol=1e-12)
