@@ -191,7 +191,7 @@ def _strips_capped(ys, gv, qa, h, A, dcap, ylo, yhi, ns):  # pragma: no cover - 
     return y, dy, a, num
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
     """``int int sqrt(a^2 - x^2) / r dA`` over the strips, ``r`` the distance to ``(x, y) = (0, yev[e])``.
 
@@ -200,12 +200,51 @@ def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compile
     ``x = a sin(theta)``, ``theta = pi/2 t^2`` (weakens the logarithmic singularity where ``yev`` lies in
     the patch). Times ``C 2 (1 - nu^2) / (pi E)`` it is the normal displacement of both half-spaces
     under ``p = C sqrt(a_j^2 - x^2)`` at that point (Boussinesq; Johnson 1985, eq. 3.20).
+
+    Parameters
+    ----------
+    y : ndarray, shape (ns,)
+        Strip centres (m).
+    dy : float
+        Strip width (m).
+    a : ndarray, shape (ns,)
+        Strip half-lengths (m); strips with ``a <= 0`` carry nothing.
+    yev : ndarray, shape (ne,)
+        Lateral positions of the evaluation points on ``x = 0`` (m).
+    sin_t, cos2_t, dtheta : ndarray, shape (nm,)
+        ``sin(theta)``, ``cos(theta)^2`` and the weights ``d theta`` of the quadrature nodes.
+
+    Returns
+    -------
+    ndarray, shape (ne,)
+        The integral at every evaluation point (m^2).
+
+    Notes
+    -----
+    The floats are those of the plain triple loop (``tests/unit/contact/test_semi_hertz_den_at.py``
+    checks it bit for bit): every value is the same IEEE operation on the same operands and the sums
+    run in the same order. Only the loops are arranged for speed: ``(a_j sin theta_m)^2`` is taken once
+    per strip and node (it does not depend on the evaluation point), and the arguments of the logarithms
+    of one strip are formed in a loop of their own, which LLVM vectorises (``sqrt``, ``/`` are correctly
+    rounded in SIMD as in scalar code). ``error_model="numpy"`` drops the zero-division check that would
+    keep that loop scalar: no divisor here can be zero (``ax^2 >= 1e-300`` and ``q + sqrt(q^2 + ax^2) >
+    0`` for ``q >= 0``), so no input that the checked code accepted behaves differently.
     """
     ne = yev.shape[0]
+    ns = y.shape[0]
+    nm = sin_t.shape[0]
     den = np.zeros(ne)
+    # ax^2 = max(a_j sin(theta_m), 1e-150)^2 for strip j at [j * nm, (j + 1) * nm)
+    ax2 = np.empty(ns * nm)
+    for j in range(ns):
+        aj = a[j]
+        for m in range(nm):
+            ax = max(aj * sin_t[m], 1e-150)
+            ax2[j * nm + m] = ax * ax
+    w = np.empty(nm)  # arguments of the logarithms of one strip
     for e in range(ne):
         s = 0.0
-        for j in range(y.shape[0]):
+        for j in range(ns):
             aj = a[j]
             if aj <= 0.0:
                 continue
@@ -221,17 +260,76 @@ def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compile
                 p, q, across = hi_y, -lo_y, True
             p2 = p * p
             q2 = q * q
+            r = ax2[j * nm:(j + 1) * nm]
+            if across:
+                for m in range(nm):
+                    w[m] = (p + math.sqrt(p2 + r[m])) * (q + math.sqrt(q2 + r[m])) / r[m]
+            else:
+                for m in range(nm):
+                    w[m] = (p + math.sqrt(p2 + r[m])) / (q + math.sqrt(q2 + r[m]))
             acc = 0.0
-            for m in range(sin_t.shape[0]):
-                ax = max(aj * sin_t[m], 1e-150)
-                ax2 = ax * ax
-                if across:
-                    v = math.log((p + math.sqrt(p2 + ax2)) * (q + math.sqrt(q2 + ax2)) / ax2)
-                else:
-                    v = math.log((p + math.sqrt(p2 + ax2)) / (q + math.sqrt(q2 + ax2)))
-                acc += cos2_t[m] * v * dtheta[m]
+            for m in range(nm):
+                acc += cos2_t[m] * math.log(w[m]) * dtheta[m]
             s += 2.0 * aj * aj * acc
         den[e] = s
+    return den
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _den_at_many(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
+    """:func:`_den_at` with the loops arranged for many evaluation points and few quadrature nodes (the
+    displacements beyond an edge, :func:`_beyond_edge`: a dozen points, 6 nodes).
+
+    The same floats bit for bit (the same operations on the same operands, every sum in the same
+    order: per point over the nodes of a strip, then over the strips); the innermost loops run over
+    the evaluation points, so that the arguments of the logarithms are formed in vectorised loops of
+    ``ne`` instead of ``nm`` (6) iterations. Parameters and returns as :func:`_den_at`.
+    """
+    ne = yev.shape[0]
+    ns = y.shape[0]
+    nm = sin_t.shape[0]
+    den = np.zeros(ne)
+    # per evaluation point, for the current strip: the two distances of the log ratio, their squares,
+    # whether the point lies across the strip, the sum over the nodes
+    P = np.empty(ne)
+    Q = np.empty(ne)
+    P2 = np.empty(ne)
+    Q2 = np.empty(ne)
+    across = np.empty(ne, dtype=np.bool_)
+    acc = np.empty(ne)
+    w = np.empty(ne)
+    for j in range(ns):
+        aj = a[j]
+        if aj <= 0.0:
+            continue
+        for e in range(ne):
+            lo_y = y[j] - 0.5 * dy - yev[e]
+            hi_y = y[j] + 0.5 * dy - yev[e]
+            if lo_y >= 0.0:
+                p, q, x = hi_y, lo_y, False
+            elif hi_y <= 0.0:
+                p, q, x = -lo_y, -hi_y, False
+            else:
+                p, q, x = hi_y, -lo_y, True
+            P[e] = p
+            Q[e] = q
+            P2[e] = p * p
+            Q2[e] = q * q
+            across[e] = x
+            acc[e] = 0.0
+        for m in range(nm):
+            ax = max(aj * sin_t[m], 1e-150)
+            ax2 = ax * ax
+            for e in range(ne):
+                n1 = P[e] + math.sqrt(P2[e] + ax2)
+                n2 = Q[e] + math.sqrt(Q2[e] + ax2)
+                w[e] = n1 * n2 / ax2 if across[e] else n1 / n2
+            c2 = cos2_t[m]
+            dt = dtheta[m]
+            for e in range(ne):
+                acc[e] += c2 * math.log(w[e]) * dt
+        for e in range(ne):
+            den[e] += 2.0 * aj * aj * acc[e]
     return den
 
 
@@ -400,7 +498,7 @@ def _beyond_edge(ys, h, y0, side, w, wmax, y, dy, a, c, d0, tol, sin_t, cos2_t, 
             yc[nc] = ys[idx[k]]
             hc[nc] = h[idx[k]]
             nc += 1
-    u = _den_at(y, dy, a, yc[:nc].copy(), sin_t, cos2_t, dtheta)
+    u = _den_at_many(y, dy, a, yc[:nc].copy(), sin_t, cos2_t, dtheta)
     # the outermost candidate of the first run of interpenetrating ones: a plateau or a dip in contact
     # is taken whole (an edge inside it, on a flat gap, could not see the contact beyond)
     found = -1
