@@ -210,7 +210,7 @@ class Registry:
         cls = self.get(name)
         params = dict(params or {})
         field = field or self.params_field
-        valid = self.parameters(name)
+        valid = self.parameters(name) if params else {}  # nothing to check without parameters (hot path)
         for key in params:
             if key not in valid:
                 raise ScenarioError(

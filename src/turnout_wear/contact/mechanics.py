@@ -9,7 +9,7 @@ whoever asks.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from turnout_wear.contact.geometry import TrackSection, WheelsetGeometry, contact_points
 from turnout_wear.contact.normal import NORMAL_MODELS, split_load
@@ -58,9 +58,6 @@ def normal_patch(model, cp: ContactPoint, N: float, E: float = E_STEEL, nu: floa
     may not converge. Such points fall back to a Hertz ellipse with curvature sums of at least
     :data:`~turnout_wear.contact.normal.models.B_MIN` (simplification: that patch is elliptic).
     """
-    from dataclasses import replace
-
-
     try:
         return model.solve(cp, N, E, nu, ns=ns, nx=nx), False
     except (ValueError, ConvergenceError):

@@ -122,7 +122,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numba
 import numpy as np
@@ -334,15 +334,14 @@ def _den_at_many(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - co
 
 
 @numba.njit(cache=True)
-def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
+def _strip_region(ys, gv, qa, i0, ns):  # pragma: no cover - compiled
     """Strips of the connected region ``gv > 0`` around sample ``i0``: ``a_j^2 = qa(y_j) gv(y_j)``.
 
-    Returns ``(y, dy, a, num, den)`` with ``num = int int sqrt(a^2 - x^2)`` and ``den`` the same over
-    ``r = sqrt(x^2 + (y - y0)^2)`` (:func:`_strips_capped`, :func:`_den_at`).
+    Returns ``(y, dy, a, num)`` as :func:`_strips_capped` (``dy = 0``: no region, ``gv[i0] <= 0``).
     """
     n = ys.shape[0]
     if gv[i0] <= 0.0:
-        return np.zeros(ns), 0.0, np.zeros(ns), 0.0, 0.0
+        return np.zeros(ns), 0.0, np.zeros(ns), 0.0
     lo = i0
     while lo > 0 and gv[lo - 1] > 0.0:
         lo -= 1
@@ -352,7 +351,19 @@ def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no 
     ylo = ys[lo] if lo == 0 else ys[lo - 1] + (ys[lo] - ys[lo - 1]) * gv[lo - 1] / (gv[lo - 1] - gv[lo])
     yhi = ys[hi] if hi == n - 1 else ys[hi] + (ys[hi + 1] - ys[hi]) * gv[hi] / (gv[hi] - gv[hi + 1])
     # uncapped: (inf - h) / 1 leaves qa gv as the minimum
-    y, dy, a, num = _strips_capped(ys, gv, qa, gv, np.ones(n), np.inf, ylo, yhi, ns)
+    return _strips_capped(ys, gv, qa, gv, np.ones(n), np.inf, ylo, yhi, ns)
+
+
+@numba.njit(cache=True)
+def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
+    """:func:`_strip_region` and ``den``, ``int int sqrt(a^2 - x^2) / r dA`` with
+    ``r = sqrt(x^2 + (y - y0)^2)`` (:func:`_den_at`; 0 without a region).
+
+    Returns ``(y, dy, a, num, den)``.
+    """
+    y, dy, a, num = _strip_region(ys, gv, qa, i0, ns)
+    if gv[i0] <= 0.0:
+        return y, dy, a, num, 0.0
     yev = np.empty(1)
     yev[0] = y0
     den = _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta)
@@ -714,9 +725,11 @@ def _hertz_factors_scalar(A: float, B: float) -> tuple[float, float]:
     return float(np.interp(r, lr, ex)), float(np.interp(r, lr, ey))
 
 
-@dataclass(frozen=True)
-class _Gap:
-    """Gap function of one contact point, relative to its minimum, with the rolling curvature sum."""
+class _Gap(NamedTuple):
+    """Gap function of one contact point, relative to its minimum, with the rolling curvature sum
+    (``y, h`` in m, ``A`` in 1/m, ``i0`` the index of the minimum at ``y0``). A named tuple, not a
+    frozen dataclass: it is built once per solve, and a frozen dataclass's ``__init__`` costs a few
+    microseconds (``bench_fsh.py``)."""
 
     y: np.ndarray
     h: np.ndarray
@@ -911,6 +924,11 @@ class _SemiHertzBase:
         B0 = max(B0, 1e-6 * gap.A[gap.i0])
         return hertz_approx(gap.A[gap.i0], B0, N, E, nu).approach
 
+    def _edge_factor(self, gap: _Gap, cp: ContactPoint, aux) -> float:
+        """Hertz's lateral factor ``eps_y`` at the reference point (:func:`_point_factors`), the
+        virtual penetration of the elastic extent's edge condition; ``aux`` from :meth:`_aux`."""
+        return _point_factors(gap, cp)[1]
+
     def _solve_elastic(self, cp, gap, aux, N, E, nu, ns, nx, tol, max_iter) -> ContactPatch:
         """Patch of the elastic extent: edges where ``min(h + u - delta0, h - eps_y delta0) = 0``.
 
@@ -922,9 +940,12 @@ class _SemiHertzBase:
         kel = 2.0 * (1.0 - nu * nu) / (math.pi * E)
         delta0 = self._start(gap, cp, N, E, nu)
         gv, q = self._fields(gap, delta0, aux)
-        q = np.ascontiguousarray(np.broadcast_to(q, ys.shape), dtype=float)
-        eps = np.full(ys.shape, _point_factors(gap, cp)[1])
-        y, dy, a, num, den = _strip_kernel(ys, gv, q, gap.i0, y0, ns, _SIN, _COS2, _DTHETA)
+        if not (isinstance(q, np.ndarray) and q.shape == ys.shape and q.dtype == np.float64
+                and q.flags.c_contiguous):  # a scalar q (numeric epsilon)
+            q = np.ascontiguousarray(np.broadcast_to(q, ys.shape), dtype=float)
+        eps = np.full(ys.shape, self._edge_factor(gap, cp, aux))
+        # only the region's extent is needed here (the start of the edges), not its displacement
+        y, dy, a, num = _strip_region(ys, gv, q, gap.i0, ns)
         if dy <= 0.0:
             raise ValueError(f"{self.name}: no interpenetration region around the contact point")
         status, y, dy, a, delta0, err = _elastic_edges(
@@ -1062,6 +1083,11 @@ class KikPiotrowski(_SemiHertzBase):
             ex, ey = _point_factors(gap, cp)
             return ey, (ex / ey) / gap.A
         return self.epsilon, 1.0 / gap.A
+
+    def _edge_factor(self, gap, cp, aux) -> float:
+        if self.epsilon == "hertz":
+            return aux[0]  # _point_factors(gap, cp)[1], already taken by _aux
+        return _point_factors(gap, cp)[1]
 
 
 def _point_factors(gap: _Gap, cp: ContactPoint) -> tuple[float, float]:
