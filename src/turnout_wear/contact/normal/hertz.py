@@ -19,7 +19,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import llvmlite.binding as llvm
+import numba
 import numpy as np
+from numba import types
+from numba.extending import get_cython_function_address
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
@@ -86,14 +90,88 @@ class HertzSolution:
         return math.pi * self.a * self.b
 
 
+# scipy's complete elliptic integrals for compiled code: the C functions behind ``scipy.special.ellipk``
+# and ``ellipe`` (the same floats), called by a symbol name so that the compiled callers can be cached
+for _name in ("ellipk", "ellipe"):
+    llvm.add_symbol(f"turnout_wear_{_name}", get_cython_function_address("scipy.special.cython_special", _name))
+_c_ellipk = types.ExternalFunction("turnout_wear_ellipk", types.float64(types.float64))
+_c_ellipe = types.ExternalFunction("turnout_wear_ellipe", types.float64(types.float64))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _log_ratio(g):  # pragma: no cover - compiled
+    """``ln`` of :func:`_ratio_of_curvatures` (NaN where that is not positive: ``math.log`` raises there,
+    the caller checks)."""
+    m = 1.0 - g * g
+    K = _c_ellipk(m)
+    E = _c_ellipe(m)
+    v = (E / (g * g) - K) / (K - E)
+    # math.log raises ValueError for v <= 0 (NaN stays NaN): flag it
+    return math.log(v) if (v > 0.0 or v != v) else -math.inf
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _newton_axis_ratio(r, expo):  # pragma: no cover - compiled
+    """The Newton iteration of :func:`_elliptic_factors` for ``r = B1/A1 > 1`` (``expo = -2 / pi``, passed
+    at run time so that LLVM cannot rewrite the power), the same operations in the same order as the
+    Python loop it replaces (numpy's float64 division by zero gives inf or NaN, as ``error_model="numpy"``).
+
+    Returns ``(code, g, K, E)``: code 0 converged (``K, E`` at ``m = 1 - g^2``), 1 the bracketing root
+    search is needed, 2 a ratio was not positive (``math.log`` raised ``ValueError`` there).
+    """
+    g = r ** expo
+    lr = math.log(r)
+    for _ in range(30):
+        lv = _log_ratio(g)
+        if lv == -math.inf:
+            return 2, g, 0.0, 0.0
+        f = lv - lr
+        if abs(f) < 1e-13:
+            m = 1.0 - g * g
+            return 0, g, _c_ellipk(m), _c_ellipe(m)
+        h = 1e-7 * g
+        lp = _log_ratio(g + h)
+        if lp == -math.inf:
+            return 2, g, 0.0, 0.0
+        lm = _log_ratio(g - h)
+        if lm == -math.inf:
+            return 2, g, 0.0, 0.0
+        df = (lp - lm) / (2 * h)
+        gn = g - f / df if df < 0 else -1.0
+        if not (0.0 < gn < 1.0):
+            return 1, g, 0.0, 0.0
+        g = gn
+    return 1, g, 0.0, 0.0
+
+
 def _elliptic_factors(A: float, B: float) -> tuple[float, float, float]:
-    """Axis ratio ``g = b1/a1``, ``K(e)``, ``E(e)`` for curvature sums ``A, B`` (any order)."""
+    """Axis ratio ``g = b1/a1``, ``K(e)``, ``E(e)`` for curvature sums ``A, B`` (any order).
+
+    ``B1/A1`` decreases monotonically from +inf (g -> 0) to 1 (g -> 1): Newton on ln(ratio) vs ln(g)
+    from the Hamrock-Brewe estimate ``g ~ r^(-2/pi)`` in compiled code (:func:`_newton_axis_ratio`),
+    bracketing root search as the fallback. :func:`_elliptic_factors_reference` is the same in Python
+    (``tests/unit/contact/test_normal_hertz_fast.py`` compares them bit for bit).
+    """
     lo, hi = min(A, B), max(A, B)
     r = hi / lo
     if r - 1.0 < 1e-10:
         return 1.0, math.pi / 2.0, math.pi / 2.0
-    # B1/A1 decreases monotonically from +inf (g -> 0) to 1 (g -> 1); Newton on ln(ratio) vs ln(g)
-    # from the Hamrock-Brewe estimate g ~ r^(-2/pi), bracketing root search as the fallback
+    code, g, K, E = _newton_axis_ratio(r, -2.0 / math.pi)
+    if code == 0:
+        return g, K, E
+    if code == 2:
+        raise ValueError("math domain error")  # what math.log says of a non-positive ratio
+    g = brentq(lambda gg: _ratio_of_curvatures(gg) - r, 1e-8, 1.0 - 1e-12, xtol=1e-15, rtol=1e-14)
+    m = 1.0 - g * g
+    return g, float(ellipk(m)), float(ellipe(m))
+
+
+def _elliptic_factors_reference(A: float, B: float) -> tuple[float, float, float]:
+    """:func:`_elliptic_factors` in Python with ``scipy.special`` (the reference of the compiled path)."""
+    lo, hi = min(A, B), max(A, B)
+    r = hi / lo
+    if r - 1.0 < 1e-10:
+        return 1.0, math.pi / 2.0, math.pi / 2.0
     g = r ** (-2.0 / math.pi)
     for _ in range(30):
         f = math.log(_ratio_of_curvatures(g)) - math.log(r)
@@ -288,6 +366,69 @@ def elliptic_patch(
     )
 
 
+@numba.njit(cache=True)
+def _strip_fields(a, b, ns, nx, parabolic):  # pragma: no cover - compiled
+    """Cell fields of an elliptic strip patch, element by element the numpy operations of
+    :func:`elliptic_strip_patch` (the same floats: each value is one IEEE operation on the same
+    operands, ``v ** 2`` is numpy's ``v * v``).
+
+    Returns ``(y, dy, half, x_trail, shape, shape_dx)``: strip centres ``-b + (j + 1/2) dy`` with
+    ``dy = 2 b / ns`` (m), half chords ``half = a sqrt(max(1 - (y/b)^2, 0))`` and ``-half`` (m), the
+    pressure shape ``sqrt(max(1 - (x/a)^2 - (y/b)^2, 0))`` (or without the root, ``parabolic``) at the
+    cell centres ``x = -half + 2 half (i + 1/2) / nx`` and ``shape * 2 half / nx``, shape (ns, nx).
+    """
+    dy = 2.0 * b / ns
+    y = np.empty(ns)
+    half = np.empty(ns)
+    x_trail = np.empty(ns)
+    ci = np.empty(nx)
+    for i in range(nx):
+        ci[i] = (i + 0.5) / nx
+    shape = np.empty((ns, nx))
+    shape_dx = np.empty((ns, nx))
+    for j in range(ns):
+        yj = -b + (j + 0.5) * dy
+        y[j] = yj
+        t = yj / b
+        v = 1.0 - t * t
+        if not (v >= 0.0 or v != v):  # np.maximum(v, 0.0)
+            v = 0.0
+        hj = a * np.sqrt(v)
+        half[j] = hj
+        x_trail[j] = -hj
+        dxj = 2.0 * hj / nx
+        for i in range(nx):
+            x = -hj + 2.0 * hj * ci[i]
+            u = x / a
+            w = 1.0 - (u * u + t * t)
+            if not (w >= 0.0 or w != w):
+                w = 0.0
+            sh = w if parabolic else np.sqrt(w)
+            shape[j, i] = sh
+            shape_dx[j, i] = sh * dxj
+    return y, dy, half, x_trail, shape, shape_dx
+
+
+def _strip_patch(a: float, b: float, N: float, ns: int, nx: int, pressure: str, angle: float, model: str,
+                 penetration: float, s0: float | None = None, y0: float | None = None,
+                 rail_index: int = 0) -> ContactPatch:
+    """:func:`elliptic_strip_patch`, and with the rail coordinates of a contact point at ``(s0, y0)``:
+    ``s_rail = s0 + y``, ``y_rail = y0 + y cos(angle)`` (m), built once (no ``dataclasses.replace``)."""
+    a = _check_positive("a", a)
+    b = _check_positive("b", b)
+    N = _check_positive("N", N)
+    if ns < 1 or nx < 1:
+        raise ValueError(f"ns and nx must be >= 1, got ns={ns}, nx={nx}")
+    if pressure not in ("hertz", "parabolic"):
+        raise ValueError(f"pressure must be 'hertz' or 'parabolic', got {pressure!r}")
+    y, dy, half, x_trail, shape, shape_dx = _strip_fields(a, b, int(ns), int(nx), pressure == "parabolic")
+    load = float(np.sum(shape_dx) * dy)  # numpy's pairwise sum, as before
+    p = shape * (N / load)
+    rail = {} if s0 is None else {"s_rail": s0 + y, "y_rail": y0 + y * math.cos(angle), "rail_index": rail_index}
+    return ContactPatch(N=N, y=y, dy=dy, x_lead=half, x_trail=x_trail, p=p, a=a, b=b, angle=angle, model=model,
+                        penetration=penetration, **rail)
+
+
 def elliptic_strip_patch(
     a: float, b: float, N: float, *, ns: int = 40, nx: int = 40, pressure: str = "hertz", angle: float = 0.0,
     model: str = "hertz", penetration: float = 0.0,
@@ -296,33 +437,11 @@ def elliptic_strip_patch(
     its chord ``|x| <= a sqrt(1 - y^2/b^2)`` with ``nx`` cells (the semi-Hertz layout).
 
     The pressure (Hertz or parabolic, see :func:`elliptic_patch`) is evaluated at cell centres and scaled
-    so that it integrates to ``N`` exactly.
+    so that it integrates to ``N`` exactly. The cell fields are computed in compiled code
+    (:func:`_strip_fields`), the same floats as the numpy expressions
+    (``tests/unit/contact/test_normal_hertz_fast.py``).
     """
-    a = _check_positive("a", a)
-    b = _check_positive("b", b)
-    N = _check_positive("N", N)
-    if ns < 1 or nx < 1:
-        raise ValueError(f"ns and nx must be >= 1, got ns={ns}, nx={nx}")
-    dy = 2.0 * b / ns
-    y = -b + (np.arange(ns) + 0.5) * dy
-    half = a * np.sqrt(np.maximum(1.0 - (y / b) ** 2, 0.0))
-    i = (np.arange(nx) + 0.5) / nx
-    x = -half[:, None] + 2.0 * half[:, None] * i[None, :]
-    rho2 = (x / a) ** 2 + (y[:, None] / b) ** 2
-    inside = np.maximum(1.0 - rho2, 0.0)
-    if pressure == "hertz":
-        shape = np.sqrt(inside)
-    elif pressure == "parabolic":
-        shape = inside
-    else:
-        raise ValueError(f"pressure must be 'hertz' or 'parabolic', got {pressure!r}")
-    dxs = 2.0 * half / nx
-    load = float(np.sum(shape * dxs[:, None]) * dy)
-    p = shape * (N / load)
-    return ContactPatch(
-        N=N, y=y, dy=dy, x_lead=half.copy(), x_trail=-half, p=p, a=a, b=b, angle=angle, model=model,
-        penetration=penetration,
-    )
+    return _strip_patch(a, b, N, ns, nx, pressure, angle, model, penetration)
 
 
 def hertz_patch(

@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 from scipy.optimize import brentq
 
 from turnout_wear.contact.normal.base import NORMAL_MODELS
-from turnout_wear.contact.normal.hertz import _check_material, _check_positive, elliptic_strip_patch, hertz
+from turnout_wear.contact.normal.hertz import _check_material, _check_positive, _strip_patch, hertz
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
 from turnout_wear.conventions import E_STEEL, NU_STEEL
 from turnout_wear.errors import ConvergenceError
@@ -42,13 +42,8 @@ class HertzNormal:
               nx: int = 40) -> ContactPatch:
         """Hertz patch carrying ``N`` at ``cp`` (uses ``cp.A``, ``cp.B``)."""
         h = hertz(cp.A, cp.B, N, E, nu)
-        pt = elliptic_strip_patch(h.a, h.b, h.N, ns=ns, nx=nx, angle=cp.angle, penetration=h.approach)
-        return _with_rail(pt, cp)
-
-
-def _with_rail(pt: ContactPatch, cp: ContactPoint) -> ContactPatch:
-    return replace(pt, s_rail=cp.s_rail + pt.y, y_rail=cp.y_rail + pt.y * math.cos(cp.angle),
-                   rail_index=cp.rail_index)
+        return _strip_patch(h.a, h.b, h.N, ns, nx, "hertz", cp.angle, "hertz", h.approach, s0=cp.s_rail,
+                            y0=cp.y_rail, rail_index=cp.rail_index)
 
 
 #: Smallest curvature sum (1/m) used for the contact stiffness in :func:`split_load`.
