@@ -27,6 +27,7 @@ from numba.extending import get_cython_function_address
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
+from turnout_wear.contact.normal._numpy_sum import numpy_sum
 from turnout_wear.contact.patch import ContactPatch
 from turnout_wear.conventions import E_STEEL, NU_STEEL
 
@@ -409,6 +410,21 @@ def _strip_fields(a, b, ns, nx, parabolic):  # pragma: no cover - compiled
     return y, dy, half, x_trail, shape, shape_dx
 
 
+@numba.njit(cache=True)
+def _strip_cells(a, b, ns, nx, parabolic, N):  # pragma: no cover - compiled
+    """:func:`_strip_fields` and the pressure scaled to the load as the numpy code did:
+    ``p = shape (N / load)`` (Pa), ``load = sum(shape dx) dy`` with numpy's sum
+    (:func:`~turnout_wear.contact.normal._numpy_sum.numpy_sum`). Returns ``(y, dy, half, x_trail, p)``."""
+    y, dy, half, x_trail, shape, shape_dx = _strip_fields(a, b, ns, nx, parabolic)
+    load = numpy_sum(shape_dx) * dy
+    c = N / load
+    p = np.empty_like(shape)
+    for j in range(ns):
+        for i in range(nx):
+            p[j, i] = shape[j, i] * c
+    return y, dy, half, x_trail, p
+
+
 def _strip_patch(a: float, b: float, N: float, ns: int, nx: int, pressure: str, angle: float, model: str,
                  penetration: float, s0: float | None = None, y0: float | None = None,
                  rail_index: int = 0) -> ContactPatch:
@@ -421,9 +437,7 @@ def _strip_patch(a: float, b: float, N: float, ns: int, nx: int, pressure: str, 
         raise ValueError(f"ns and nx must be >= 1, got ns={ns}, nx={nx}")
     if pressure not in ("hertz", "parabolic"):
         raise ValueError(f"pressure must be 'hertz' or 'parabolic', got {pressure!r}")
-    y, dy, half, x_trail, shape, shape_dx = _strip_fields(a, b, int(ns), int(nx), pressure == "parabolic")
-    load = float(np.sum(shape_dx) * dy)  # numpy's pairwise sum, as before
-    p = shape * (N / load)
+    y, dy, half, x_trail, p = _strip_cells(a, b, int(ns), int(nx), pressure == "parabolic", N)
     rail = {} if s0 is None else {"s_rail": s0 + y, "y_rail": y0 + y * math.cos(angle), "rail_index": rail_index}
     return ContactPatch(N=N, y=y, dy=dy, x_lead=half, x_trail=x_trail, p=p, a=a, b=b, angle=angle, model=model,
                         penetration=penetration, **rail)

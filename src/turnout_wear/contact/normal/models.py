@@ -46,6 +46,11 @@ class HertzNormal:
                             y0=cp.y_rail, rail_index=cp.rail_index)
 
 
+def _no_carrier(points: Sequence[ContactPoint]) -> ConvergenceError:
+    return ConvergenceError(f"no contact point can carry the vertical wheel load (contact angles "
+                            f"{', '.join(f'{math.degrees(p.angle):.0f}' for p in points)} deg)")
+
+
 #: Smallest curvature sum (1/m) used for the contact stiffness in :func:`split_load`.
 B_MIN = 1.0
 
@@ -78,6 +83,15 @@ def split_load(points: Sequence[ContactPoint], N: float, E: float = E_STEEL, nu:
     _check_material(E, nu)
     if len(points) == 0:
         raise ValueError("points must hold at least one contact point")
+    if len(points) == 1:
+        # one point carries the whole load: the checks below without their arrays (the common case)
+        p = points[0]
+        if not math.isfinite(float(p.gap)):
+            raise ValueError("gap of a contact point is NaN")
+        w0 = math.cos(p.angle) if vertical else 1.0
+        if not w0 > 0.0:
+            raise _no_carrier(points)
+        return np.array([N / w0])
     gaps = np.array([float(p.gap) for p in points])
     if not np.all(np.isfinite(gaps)):
         raise ValueError("gap of a contact point is NaN")
@@ -86,10 +100,7 @@ def split_load(points: Sequence[ContactPoint], N: float, E: float = E_STEEL, nu:
     # 90 deg, e.g. under a rounded edge) cannot be pressed by it: it stays open
     carries = w > 0.0
     if not carries.any():
-        raise ConvergenceError(f"no contact point can carry the vertical wheel load (contact angles "
-                               f"{', '.join(f'{math.degrees(p.angle):.0f}' for p in points)} deg)")
-    if len(points) == 1:
-        return np.array([N / w[0]])
+        raise _no_carrier(points)
     g = np.where(carries, gaps - gaps[carries].min(), np.inf)
     K = np.zeros(len(points))
     for i, p in enumerate(points):

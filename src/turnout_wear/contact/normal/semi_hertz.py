@@ -127,6 +127,7 @@ from typing import ClassVar, NamedTuple
 import numba
 import numpy as np
 
+from turnout_wear.contact.normal._numpy_sum import numpy_sum
 from turnout_wear.contact.normal.base import NORMAL_MODELS
 from turnout_wear.contact.normal.hertz import _check_material, _check_positive, hertz, hertz_approx
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
@@ -959,12 +960,9 @@ class _SemiHertzBase:
         return self._patch(cp, gap, y, dy, a, N, nx, delta0)
 
     def _patch(self, cp, gap, y, dy, a, N, nx, delta0) -> ContactPatch:
-        # elementwise in compiled code (the same operations as numpy's); the sums stay numpy's
-        shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail = _patch_fields(
-            a, y, nx, float(cp.s_rail), float(cp.y_rail), math.cos(cp.angle))
-        load = float(shape_dx.sum() * dy)
-        p = shape * (N / load)
-        area = float(two_a.sum() * dy)
+        # one compiled call: the numpy operations element by element, numpy's sums (_patch_cells)
+        p, area, amax, nwide, x_trail, s_rail, y_rail = _patch_cells(
+            a, y, nx, float(cp.s_rail), float(cp.y_rail), math.cos(cp.angle), float(N), float(dy))
         length = 2.0 * amax
         width = float(nwide) * dy
         a_eq = math.sqrt(area / math.pi) * math.sqrt(length / width)
@@ -1016,6 +1014,25 @@ def _patch_fields(a, y, nx, s0, y0, cos_angle):  # pragma: no cover - compiled
         s_rail[j] = s0 + y[j]
         y_rail[j] = y0 + y[j] * cos_angle
     return shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail
+
+
+@numba.njit(cache=True)
+def _patch_cells(a, y, nx, s0, y0, cos_angle, N, dy):  # pragma: no cover - compiled
+    """:func:`_patch_fields` and the pressure scaled to the load, as the numpy code of the patch did:
+    ``load = sum(shape dx) dy``, ``p = shape (N / load)`` (Pa), ``area = sum(2 a) dy`` (m^2), the sums
+    numpy's (:func:`~turnout_wear.contact.normal._numpy_sum.numpy_sum`), so the floats are the same.
+
+    Returns ``(p, area, amax, nwide, x_trail, s_rail, y_rail)``.
+    """
+    shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail = _patch_fields(a, y, nx, s0, y0, cos_angle)
+    load = numpy_sum(shape_dx) * dy
+    c = N / load
+    p = np.empty_like(shape)
+    for j in range(shape.shape[0]):
+        for i in range(shape.shape[1]):
+            p[j, i] = shape[j, i] * c
+    area = numpy_sum(two_a) * dy
+    return p, area, amax, nwide, x_trail, s_rail, y_rail
 
 
 @NORMAL_MODELS.register("kik_piotrowski")
