@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 from scipy.optimize import brentq
 
 from turnout_wear.contact.normal.base import NORMAL_MODELS
-from turnout_wear.contact.normal.hertz import _check_material, _check_positive, elliptic_strip_patch, hertz
+from turnout_wear.contact.normal.hertz import _check_material, _check_positive, _strip_patch, hertz
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
 from turnout_wear.conventions import E_STEEL, NU_STEEL
 from turnout_wear.errors import ConvergenceError
@@ -42,13 +42,13 @@ class HertzNormal:
               nx: int = 40) -> ContactPatch:
         """Hertz patch carrying ``N`` at ``cp`` (uses ``cp.A``, ``cp.B``)."""
         h = hertz(cp.A, cp.B, N, E, nu)
-        pt = elliptic_strip_patch(h.a, h.b, h.N, ns=ns, nx=nx, angle=cp.angle, penetration=h.approach)
-        return _with_rail(pt, cp)
+        return _strip_patch(h.a, h.b, h.N, ns, nx, "hertz", cp.angle, "hertz", h.approach, s0=cp.s_rail,
+                            y0=cp.y_rail, rail_index=cp.rail_index)
 
 
-def _with_rail(pt: ContactPatch, cp: ContactPoint) -> ContactPatch:
-    return replace(pt, s_rail=cp.s_rail + pt.y, y_rail=cp.y_rail + pt.y * math.cos(cp.angle),
-                   rail_index=cp.rail_index)
+def _no_carrier(points: Sequence[ContactPoint]) -> ConvergenceError:
+    return ConvergenceError(f"no contact point can carry the vertical wheel load (contact angles "
+                            f"{', '.join(f'{math.degrees(p.angle):.0f}' for p in points)} deg)")
 
 
 #: Smallest curvature sum (1/m) used for the contact stiffness in :func:`split_load`.
@@ -83,6 +83,15 @@ def split_load(points: Sequence[ContactPoint], N: float, E: float = E_STEEL, nu:
     _check_material(E, nu)
     if len(points) == 0:
         raise ValueError("points must hold at least one contact point")
+    if len(points) == 1:
+        # one point carries the whole load: the checks below without their arrays (the common case)
+        p = points[0]
+        if not math.isfinite(float(p.gap)):
+            raise ValueError("gap of a contact point is NaN")
+        w0 = math.cos(p.angle) if vertical else 1.0
+        if not w0 > 0.0:
+            raise _no_carrier(points)
+        return np.array([N / w0])
     gaps = np.array([float(p.gap) for p in points])
     if not np.all(np.isfinite(gaps)):
         raise ValueError("gap of a contact point is NaN")
@@ -91,10 +100,7 @@ def split_load(points: Sequence[ContactPoint], N: float, E: float = E_STEEL, nu:
     # 90 deg, e.g. under a rounded edge) cannot be pressed by it: it stays open
     carries = w > 0.0
     if not carries.any():
-        raise ConvergenceError(f"no contact point can carry the vertical wheel load (contact angles "
-                               f"{', '.join(f'{math.degrees(p.angle):.0f}' for p in points)} deg)")
-    if len(points) == 1:
-        return np.array([N / w[0]])
+        raise _no_carrier(points)
     g = np.where(carries, gaps - gaps[carries].min(), np.inf)
     K = np.zeros(len(points))
     for i, p in enumerate(points):

@@ -122,11 +122,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numba
 import numpy as np
 
+from turnout_wear.contact.normal._numpy_sum import numpy_sum
 from turnout_wear.contact.normal.base import NORMAL_MODELS
 from turnout_wear.contact.normal.hertz import _check_material, _check_positive, hertz, hertz_approx
 from turnout_wear.contact.patch import ContactPatch, ContactPoint
@@ -191,7 +192,7 @@ def _strips_capped(ys, gv, qa, h, A, dcap, ylo, yhi, ns):  # pragma: no cover - 
     return y, dy, a, num
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
     """``int int sqrt(a^2 - x^2) / r dA`` over the strips, ``r`` the distance to ``(x, y) = (0, yev[e])``.
 
@@ -200,12 +201,51 @@ def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compile
     ``x = a sin(theta)``, ``theta = pi/2 t^2`` (weakens the logarithmic singularity where ``yev`` lies in
     the patch). Times ``C 2 (1 - nu^2) / (pi E)`` it is the normal displacement of both half-spaces
     under ``p = C sqrt(a_j^2 - x^2)`` at that point (Boussinesq; Johnson 1985, eq. 3.20).
+
+    Parameters
+    ----------
+    y : ndarray, shape (ns,)
+        Strip centres (m).
+    dy : float
+        Strip width (m).
+    a : ndarray, shape (ns,)
+        Strip half-lengths (m); strips with ``a <= 0`` carry nothing.
+    yev : ndarray, shape (ne,)
+        Lateral positions of the evaluation points on ``x = 0`` (m).
+    sin_t, cos2_t, dtheta : ndarray, shape (nm,)
+        ``sin(theta)``, ``cos(theta)^2`` and the weights ``d theta`` of the quadrature nodes.
+
+    Returns
+    -------
+    ndarray, shape (ne,)
+        The integral at every evaluation point (m^2).
+
+    Notes
+    -----
+    The floats are those of the plain triple loop (``tests/unit/contact/test_semi_hertz_den_at.py``
+    checks it bit for bit): every value is the same IEEE operation on the same operands and the sums
+    run in the same order. Only the loops are arranged for speed: ``(a_j sin theta_m)^2`` is taken once
+    per strip and node (it does not depend on the evaluation point), and the arguments of the logarithms
+    of one strip are formed in a loop of their own, which LLVM vectorises (``sqrt``, ``/`` are correctly
+    rounded in SIMD as in scalar code). ``error_model="numpy"`` drops the zero-division check that would
+    keep that loop scalar: no divisor here can be zero (``ax^2 >= 1e-300`` and ``q + sqrt(q^2 + ax^2) >
+    0`` for ``q >= 0``), so no input that the checked code accepted behaves differently.
     """
     ne = yev.shape[0]
+    ns = y.shape[0]
+    nm = sin_t.shape[0]
     den = np.zeros(ne)
+    # ax^2 = max(a_j sin(theta_m), 1e-150)^2 for strip j at [j * nm, (j + 1) * nm)
+    ax2 = np.empty(ns * nm)
+    for j in range(ns):
+        aj = a[j]
+        for m in range(nm):
+            ax = max(aj * sin_t[m], 1e-150)
+            ax2[j * nm + m] = ax * ax
+    w = np.empty(nm)  # arguments of the logarithms of one strip
     for e in range(ne):
         s = 0.0
-        for j in range(y.shape[0]):
+        for j in range(ns):
             aj = a[j]
             if aj <= 0.0:
                 continue
@@ -221,30 +261,88 @@ def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compile
                 p, q, across = hi_y, -lo_y, True
             p2 = p * p
             q2 = q * q
+            r = ax2[j * nm:(j + 1) * nm]
+            if across:
+                for m in range(nm):
+                    w[m] = (p + math.sqrt(p2 + r[m])) * (q + math.sqrt(q2 + r[m])) / r[m]
+            else:
+                for m in range(nm):
+                    w[m] = (p + math.sqrt(p2 + r[m])) / (q + math.sqrt(q2 + r[m]))
             acc = 0.0
-            for m in range(sin_t.shape[0]):
-                ax = max(aj * sin_t[m], 1e-150)
-                ax2 = ax * ax
-                if across:
-                    v = math.log((p + math.sqrt(p2 + ax2)) * (q + math.sqrt(q2 + ax2)) / ax2)
-                else:
-                    v = math.log((p + math.sqrt(p2 + ax2)) / (q + math.sqrt(q2 + ax2)))
-                acc += cos2_t[m] * v * dtheta[m]
+            for m in range(nm):
+                acc += cos2_t[m] * math.log(w[m]) * dtheta[m]
             s += 2.0 * aj * aj * acc
         den[e] = s
     return den
 
 
+@numba.njit(cache=True, error_model="numpy")
+def _den_at_many(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
+    """:func:`_den_at` with the loops arranged for many evaluation points and few quadrature nodes (the
+    displacements beyond an edge, :func:`_beyond_edge`: a dozen points, 6 nodes).
+
+    The same floats bit for bit (the same operations on the same operands, every sum in the same
+    order: per point over the nodes of a strip, then over the strips); the innermost loops run over
+    the evaluation points, so that the arguments of the logarithms are formed in vectorised loops of
+    ``ne`` instead of ``nm`` (6) iterations. Parameters and returns as :func:`_den_at`.
+    """
+    ne = yev.shape[0]
+    ns = y.shape[0]
+    nm = sin_t.shape[0]
+    den = np.zeros(ne)
+    # per evaluation point, for the current strip: the two distances of the log ratio, their squares,
+    # whether the point lies across the strip, the sum over the nodes
+    P = np.empty(ne)
+    Q = np.empty(ne)
+    P2 = np.empty(ne)
+    Q2 = np.empty(ne)
+    across = np.empty(ne, dtype=np.bool_)
+    acc = np.empty(ne)
+    w = np.empty(ne)
+    for j in range(ns):
+        aj = a[j]
+        if aj <= 0.0:
+            continue
+        for e in range(ne):
+            lo_y = y[j] - 0.5 * dy - yev[e]
+            hi_y = y[j] + 0.5 * dy - yev[e]
+            if lo_y >= 0.0:
+                p, q, x = hi_y, lo_y, False
+            elif hi_y <= 0.0:
+                p, q, x = -lo_y, -hi_y, False
+            else:
+                p, q, x = hi_y, -lo_y, True
+            P[e] = p
+            Q[e] = q
+            P2[e] = p * p
+            Q2[e] = q * q
+            across[e] = x
+            acc[e] = 0.0
+        for m in range(nm):
+            ax = max(aj * sin_t[m], 1e-150)
+            ax2 = ax * ax
+            for e in range(ne):
+                n1 = P[e] + math.sqrt(P2[e] + ax2)
+                n2 = Q[e] + math.sqrt(Q2[e] + ax2)
+                w[e] = n1 * n2 / ax2 if across[e] else n1 / n2
+            c2 = cos2_t[m]
+            dt = dtheta[m]
+            for e in range(ne):
+                acc[e] += c2 * math.log(w[e]) * dt
+        for e in range(ne):
+            den[e] += 2.0 * aj * aj * acc[e]
+    return den
+
+
 @numba.njit(cache=True)
-def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
+def _strip_region(ys, gv, qa, i0, ns):  # pragma: no cover - compiled
     """Strips of the connected region ``gv > 0`` around sample ``i0``: ``a_j^2 = qa(y_j) gv(y_j)``.
 
-    Returns ``(y, dy, a, num, den)`` with ``num = int int sqrt(a^2 - x^2)`` and ``den`` the same over
-    ``r = sqrt(x^2 + (y - y0)^2)`` (:func:`_strips_capped`, :func:`_den_at`).
+    Returns ``(y, dy, a, num)`` as :func:`_strips_capped` (``dy = 0``: no region, ``gv[i0] <= 0``).
     """
     n = ys.shape[0]
     if gv[i0] <= 0.0:
-        return np.zeros(ns), 0.0, np.zeros(ns), 0.0, 0.0
+        return np.zeros(ns), 0.0, np.zeros(ns), 0.0
     lo = i0
     while lo > 0 and gv[lo - 1] > 0.0:
         lo -= 1
@@ -254,7 +352,19 @@ def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no 
     ylo = ys[lo] if lo == 0 else ys[lo - 1] + (ys[lo] - ys[lo - 1]) * gv[lo - 1] / (gv[lo - 1] - gv[lo])
     yhi = ys[hi] if hi == n - 1 else ys[hi] + (ys[hi + 1] - ys[hi]) * gv[hi] / (gv[hi] - gv[hi + 1])
     # uncapped: (inf - h) / 1 leaves qa gv as the minimum
-    y, dy, a, num = _strips_capped(ys, gv, qa, gv, np.ones(n), np.inf, ylo, yhi, ns)
+    return _strips_capped(ys, gv, qa, gv, np.ones(n), np.inf, ylo, yhi, ns)
+
+
+@numba.njit(cache=True)
+def _strip_kernel(ys, gv, qa, i0, y0, ns, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
+    """:func:`_strip_region` and ``den``, ``int int sqrt(a^2 - x^2) / r dA`` with
+    ``r = sqrt(x^2 + (y - y0)^2)`` (:func:`_den_at`; 0 without a region).
+
+    Returns ``(y, dy, a, num, den)``.
+    """
+    y, dy, a, num = _strip_region(ys, gv, qa, i0, ns)
+    if gv[i0] <= 0.0:
+        return y, dy, a, num, 0.0
     yev = np.empty(1)
     yev[0] = y0
     den = _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta)
@@ -400,7 +510,7 @@ def _beyond_edge(ys, h, y0, side, w, wmax, y, dy, a, c, d0, tol, sin_t, cos2_t, 
             yc[nc] = ys[idx[k]]
             hc[nc] = h[idx[k]]
             nc += 1
-    u = _den_at(y, dy, a, yc[:nc].copy(), sin_t, cos2_t, dtheta)
+    u = _den_at_many(y, dy, a, yc[:nc].copy(), sin_t, cos2_t, dtheta)
     # the outermost candidate of the first run of interpenetrating ones: a plateau or a dip in contact
     # is taken whole (an edge inside it, on a flat gap, could not see the contact beyond)
     found = -1
@@ -616,9 +726,11 @@ def _hertz_factors_scalar(A: float, B: float) -> tuple[float, float]:
     return float(np.interp(r, lr, ex)), float(np.interp(r, lr, ey))
 
 
-@dataclass(frozen=True)
-class _Gap:
-    """Gap function of one contact point, relative to its minimum, with the rolling curvature sum."""
+class _Gap(NamedTuple):
+    """Gap function of one contact point, relative to its minimum, with the rolling curvature sum
+    (``y, h`` in m, ``A`` in 1/m, ``i0`` the index of the minimum at ``y0``). A named tuple, not a
+    frozen dataclass: it is built once per solve, and a frozen dataclass's ``__init__`` costs a few
+    microseconds (``bench_fsh.py``)."""
 
     y: np.ndarray
     h: np.ndarray
@@ -813,6 +925,11 @@ class _SemiHertzBase:
         B0 = max(B0, 1e-6 * gap.A[gap.i0])
         return hertz_approx(gap.A[gap.i0], B0, N, E, nu).approach
 
+    def _edge_factor(self, gap: _Gap, cp: ContactPoint, aux) -> float:
+        """Hertz's lateral factor ``eps_y`` at the reference point (:func:`_point_factors`), the
+        virtual penetration of the elastic extent's edge condition; ``aux`` from :meth:`_aux`."""
+        return _point_factors(gap, cp)[1]
+
     def _solve_elastic(self, cp, gap, aux, N, E, nu, ns, nx, tol, max_iter) -> ContactPatch:
         """Patch of the elastic extent: edges where ``min(h + u - delta0, h - eps_y delta0) = 0``.
 
@@ -824,9 +941,12 @@ class _SemiHertzBase:
         kel = 2.0 * (1.0 - nu * nu) / (math.pi * E)
         delta0 = self._start(gap, cp, N, E, nu)
         gv, q = self._fields(gap, delta0, aux)
-        q = np.ascontiguousarray(np.broadcast_to(q, ys.shape), dtype=float)
-        eps = np.full(ys.shape, _point_factors(gap, cp)[1])
-        y, dy, a, num, den = _strip_kernel(ys, gv, q, gap.i0, y0, ns, _SIN, _COS2, _DTHETA)
+        if not (isinstance(q, np.ndarray) and q.shape == ys.shape and q.dtype == np.float64
+                and q.flags.c_contiguous):  # a scalar q (numeric epsilon)
+            q = np.ascontiguousarray(np.broadcast_to(q, ys.shape), dtype=float)
+        eps = np.full(ys.shape, self._edge_factor(gap, cp, aux))
+        # only the region's extent is needed here (the start of the edges), not its displacement
+        y, dy, a, num = _strip_region(ys, gv, q, gap.i0, ns)
         if dy <= 0.0:
             raise ValueError(f"{self.name}: no interpenetration region around the contact point")
         status, y, dy, a, delta0, err = _elastic_edges(
@@ -840,12 +960,9 @@ class _SemiHertzBase:
         return self._patch(cp, gap, y, dy, a, N, nx, delta0)
 
     def _patch(self, cp, gap, y, dy, a, N, nx, delta0) -> ContactPatch:
-        # elementwise in compiled code (the same operations as numpy's); the sums stay numpy's
-        shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail = _patch_fields(
-            a, y, nx, float(cp.s_rail), float(cp.y_rail), math.cos(cp.angle))
-        load = float(shape_dx.sum() * dy)
-        p = shape * (N / load)
-        area = float(two_a.sum() * dy)
+        # one compiled call: the numpy operations element by element, numpy's sums (_patch_cells)
+        p, area, amax, nwide, x_trail, s_rail, y_rail = _patch_cells(
+            a, y, nx, float(cp.s_rail), float(cp.y_rail), math.cos(cp.angle), float(N), float(dy))
         length = 2.0 * amax
         width = float(nwide) * dy
         a_eq = math.sqrt(area / math.pi) * math.sqrt(length / width)
@@ -897,6 +1014,25 @@ def _patch_fields(a, y, nx, s0, y0, cos_angle):  # pragma: no cover - compiled
         s_rail[j] = s0 + y[j]
         y_rail[j] = y0 + y[j] * cos_angle
     return shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail
+
+
+@numba.njit(cache=True)
+def _patch_cells(a, y, nx, s0, y0, cos_angle, N, dy):  # pragma: no cover - compiled
+    """:func:`_patch_fields` and the pressure scaled to the load, as the numpy code of the patch did:
+    ``load = sum(shape dx) dy``, ``p = shape (N / load)`` (Pa), ``area = sum(2 a) dy`` (m^2), the sums
+    numpy's (:func:`~turnout_wear.contact.normal._numpy_sum.numpy_sum`), so the floats are the same.
+
+    Returns ``(p, area, amax, nwide, x_trail, s_rail, y_rail)``.
+    """
+    shape, shape_dx, two_a, amax, nwide, x_trail, s_rail, y_rail = _patch_fields(a, y, nx, s0, y0, cos_angle)
+    load = numpy_sum(shape_dx) * dy
+    c = N / load
+    p = np.empty_like(shape)
+    for j in range(shape.shape[0]):
+        for i in range(shape.shape[1]):
+            p[j, i] = shape[j, i] * c
+    area = numpy_sum(two_a) * dy
+    return p, area, amax, nwide, x_trail, s_rail, y_rail
 
 
 @NORMAL_MODELS.register("kik_piotrowski")
@@ -964,6 +1100,11 @@ class KikPiotrowski(_SemiHertzBase):
             ex, ey = _point_factors(gap, cp)
             return ey, (ex / ey) / gap.A
         return self.epsilon, 1.0 / gap.A
+
+    def _edge_factor(self, gap, cp, aux) -> float:
+        if self.epsilon == "hertz":
+            return aux[0]  # _point_factors(gap, cp)[1], already taken by _aux
+        return _point_factors(gap, cp)[1]
 
 
 def _point_factors(gap: _Gap, cp: ContactPoint) -> tuple[float, float]:
