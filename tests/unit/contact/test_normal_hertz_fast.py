@@ -11,6 +11,9 @@ import math
 import numpy as np
 import pytest
 
+# pairwise summation transcribed from its definition (not the installed numpy's np.sum)
+from test_numpy_sum import pairwise_reference  # same directory: pytest puts it on the path
+
 from turnout_wear.contact.normal import NORMAL_MODELS
 from turnout_wear.contact.normal.hertz import (
     _elliptic_factors,
@@ -47,7 +50,7 @@ def _strip_patch_numpy(a, b, N, ns, nx, pressure, angle=0.0, model="hertz", pene
     inside = np.maximum(1.0 - rho2, 0.0)
     shape = np.sqrt(inside) if pressure == "hertz" else inside
     dxs = 2.0 * half / nx
-    load = float(np.sum(shape * dxs[:, None]) * dy)
+    load = float(pairwise_reference(shape * dxs[:, None]) * dy)
     p = shape * (N / load)
     return ContactPatch(N=N, y=y, dy=dy, x_lead=half.copy(), x_trail=-half, p=p, a=a, b=b, angle=angle,
                         model=model, penetration=penetration)

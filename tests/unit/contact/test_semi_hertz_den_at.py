@@ -2,12 +2,14 @@
 floats of the plain triple loop bit for bit: the loops are only rearranged for vectorisation, every
 value is the same IEEE operation and every sum keeps its order. The reference below is that loop in
 pure Python (``math.sqrt`` is correctly rounded, ``math.log`` is the C library's, as in the compiled
-code)."""
+code). Where numba uses Intel's SVML (``icc_rt`` installed), the vectorised loop takes SVML's ``log``,
+which may differ from the C library's in the last bit: there the comparison is to round-off."""
 
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
@@ -77,7 +79,10 @@ def test_den_at_is_the_plain_loop_bit_for_bit(kernel, quad):
     for y, dy, a, yev in _cases(150):
         got = kernel(y, dy, a, yev, *quad)
         ref = _den_reference(y, dy, a, yev, *quad)
-        assert np.array_equal(got.view(np.uint64), ref.view(np.uint64))
+        if numba.config.USING_SVML:
+            np.testing.assert_allclose(got, ref, rtol=1e-13, atol=0.0)
+        else:
+            assert np.array_equal(got.view(np.uint64), ref.view(np.uint64))
 
 
 def test_den_at_hertzian_strips_positive_and_symmetric():
