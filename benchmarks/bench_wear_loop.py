@@ -26,8 +26,8 @@ from turnout_wear.simulation.engine import warm_up
 from turnout_wear.simulation.scenario import default_scenario
 from turnout_wear.simulation.workers import check_workers
 
-#: Updates of a default 30 Mt run per route (the study runs of README.md; override with --updates-30Mt).
-UPDATES_30MT = {"straight": 89, "diverging": 60}
+#: Updates of a default 30 Mt run per route (README.md's timing runs of 2026-12-25; override with --updates-30Mt).
+UPDATES_30MT = {"straight": 90, "diverging": 53}
 
 
 def _run(sc, workers: int, d: str) -> tuple[dict, float, float, np.ndarray]:

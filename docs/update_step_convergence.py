@@ -1,13 +1,13 @@
 """Convergence of the wear loop in the update step: the study's traction cases at two steps.
 
-    python docs/update_step_convergence.py --out DIR [--routes straight,diverging] [--seeds 0]
-        [--steps 0.05,0.025] [--workers 1] [--spread-seeds 0,1,2]
+    python docs/update_step_convergence.py --out DIR [--routes straight,diverging] [--steps 0.05,0.025]
+        [--first-step-seeds 0] [--seeds 0,1,2] [--workers 1] [--only ROUTE:STEP:SEED]
 
 Runs the ``study paper`` traction case of each route (the section the paper measured, 30 Mt) once per
 update step (``run.update_step_mm``) and irregularity seed, and prints, per route, the maximum depth
-on the named switch rail at 30 Mt and at every 5 Mt snapshot, the change from the first step to the
-others, and the ensemble spread (sd over ``--spread-seeds`` at the first step, the seeds the study
-uses) that the change is to be compared with (issue 14, item 1; ``docs/decisions/wear-loop.md``).
+on the named switch rail at every 5 Mt snapshot and at 30 Mt, and per step the mean and sd over the
+seeds, for comparison with the ensemble spread of ``study paper`` (issue 14, item 1;
+``docs/decisions/wear-loop.md``).
 Finished runs in DIR are reused, interrupted ones resumed, so the script can be stopped and rerun.
 The figures of ``wear-loop.md`` are printed by this script, not typed.
 """
@@ -46,22 +46,19 @@ def main() -> None:
     ap.add_argument("--out", required=True, type=Path)
     ap.add_argument("--routes", default="straight,diverging")
     ap.add_argument("--steps", default="0.05,0.025", help="update steps (mm); the first is the reference")
-    ap.add_argument("--seeds", default="0", help="seeds run at every step")
-    ap.add_argument("--spread-seeds", default="0,1,2", help="seeds at the first step for the spread")
+    ap.add_argument("--seeds", default="0,1,2", help="seeds run at every step but the first")
+    ap.add_argument("--first-step-seeds", default="0", help="seeds run at the first step")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--only", default=None, help="run only ROUTE:STEP:SEED (for running cases side by side)")
     args = ap.parse_args()
     steps = [float(s) for s in args.steps.split(",")]
-    seeds = [int(s) for s in args.seeds.split(",")]
-    spread = [int(s) for s in args.spread_seeds.split(",")] if args.spread_seeds else []
+    seeds = {st: [int(s) for s in (args.first_step_seeds if i == 0 else args.seeds).split(",")]
+             for i, st in enumerate(steps)}
 
     def runner(sc, run_dir, force=False, resume=False, progress=None):
         return run_scenario(sc, run_dir, force=force, resume=resume, workers=args.workers)
 
-    jobs = []
-    for route in args.routes.split(","):
-        jobs += [(route, step, seed) for step in steps for seed in seeds]
-        jobs += [(route, steps[0], seed) for seed in spread if seed not in seeds]
+    jobs = [(route, st, seed) for route in args.routes.split(",") for st in steps for seed in seeds[st]]
     if args.only:
         r, st, se = args.only.split(":")
         jobs = [(r, float(st), int(se))]
@@ -76,21 +73,18 @@ def main() -> None:
 
     for route in args.routes.split(","):
         sec = PAPER_VALUES[route]["section"]
-        ref = [results[(route, steps[0], s)][0] for s in spread]
-        sd = statistics.stdev(ref) if len(ref) > 1 else float("nan")
-        print(f"\n{route} route, `{sec}`, traction model, maximum depth on the switch rail at 30 Mt")
-        print(f"spread: sd over seeds {','.join(map(str, spread))} at {steps[0]:g} mm = {sd:.4f} mm "
-              f"(mean {statistics.fmean(ref):.4f} mm)" if ref else "spread: not run")
-        print("\n| update step (mm) | seed | updates | depth at 5, 10, ... Mt (mm) | 30 Mt (mm) | "
-              "change vs first step (mm) | change / sd |")
-        print("|---:|---:|---:|---|---:|---:|---:|")
-        for seed in seeds:
-            first = results[(route, steps[0], seed)][0]
-            for step in steps:
+        print(f"\n{route} route, `{sec}`, traction model: maximum depth on the switch rail (mm)")
+        print("\n| update step (mm) | seed | updates | 5, 10, 15, 20, 25 Mt | 30 Mt |")
+        print("|---:|---:|---:|---|---:|")
+        for step in steps:
+            for seed in seeds[step]:
                 end, snaps, n = results[(route, step, seed)]
-                ch = end - first
-                print(f"| {step:g} | {seed} | {n} | {', '.join(f'{v:.3f}' for v in snaps)} | {end:.4f} | "
-                      f"{ch:+.4f} | {ch / sd:+.2f} |")
+                print(f"| {step:g} | {seed} | {n} | {', '.join(f'{v:.3f}' for v in snaps[1:-1])} | {end:.3f} |")
+        for step in steps:
+            ends = [results[(route, step, s)][0] for s in seeds[step]]
+            sd = f" ± {statistics.stdev(ends):.3f} (sd)" if len(ends) > 1 else ""
+            print(f"- step {step:g} mm: {statistics.fmean(ends):.3f}{sd} mm over seeds "
+                  f"{', '.join(map(str, seeds[step]))}")
 
 
 if __name__ == "__main__":
