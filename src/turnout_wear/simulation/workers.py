@@ -95,6 +95,7 @@ def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int,
     global _TASK
     items = list(items)
     n = len(items)
+    done = [0]  # items finished so far, for on_done
 
     def own(part: list) -> list:
         out = []
@@ -105,7 +106,6 @@ def fork_map(fn: Callable[[Any], Any], items: Sequence[Any], workers: int,
                 on_done(done[0], n)
         return out
 
-    done = [0]
     if workers <= 1 or n < 2 or not can_fork():
         return own(items)
     parts = [[items[i] for i in r] for r in chunks(n, workers)]

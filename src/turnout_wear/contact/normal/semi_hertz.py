@@ -192,6 +192,20 @@ def _strips_capped(ys, gv, qa, h, A, dcap, ylo, yhi, ns):  # pragma: no cover - 
     return y, dy, a, num
 
 
+@numba.njit(cache=True, inline="always")
+def _log_ratio_ends(lo_y, hi_y):  # pragma: no cover - compiled
+    """``(p, q, across)`` of a strip from ``lo_y`` to ``hi_y`` (m) relative to the evaluation point:
+    ``asinh(hi / ax) - asinh(lo / ax)`` is taken as the logarithm of one ratio (one log instead of two
+    asinh), ``log((p + sqrt(p^2 + ax^2)) / (q + sqrt(q^2 + ax^2)))`` beside the strip and
+    ``log((p + ...) (q + ...) / ax^2)`` across it, arranged so that no two nearly equal numbers are
+    subtracted."""
+    if lo_y >= 0.0:
+        return hi_y, lo_y, False
+    if hi_y <= 0.0:
+        return -lo_y, -hi_y, False
+    return hi_y, -lo_y, True
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compiled
     """``int int sqrt(a^2 - x^2) / r dA`` over the strips, ``r`` the distance to ``(x, y) = (0, yev[e])``.
@@ -251,14 +265,7 @@ def _den_at(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - compile
                 continue
             lo_y = y[j] - 0.5 * dy - yev[e]
             hi_y = y[j] + 0.5 * dy - yev[e]
-            # asinh(hi / ax) - asinh(lo / ax) as the logarithm of one ratio (one log instead of two
-            # asinh), arranged so that no two nearly equal numbers are subtracted
-            if lo_y >= 0.0:
-                p, q, across = hi_y, lo_y, False
-            elif hi_y <= 0.0:
-                p, q, across = -lo_y, -hi_y, False
-            else:
-                p, q, across = hi_y, -lo_y, True
+            p, q, across = _log_ratio_ends(lo_y, hi_y)
             p2 = p * p
             q2 = q * q
             r = ax2[j * nm:(j + 1) * nm]
@@ -306,12 +313,7 @@ def _den_at_many(y, dy, a, yev, sin_t, cos2_t, dtheta):  # pragma: no cover - co
         for e in range(ne):
             lo_y = y[j] - 0.5 * dy - yev[e]
             hi_y = y[j] + 0.5 * dy - yev[e]
-            if lo_y >= 0.0:
-                p, q, x = hi_y, lo_y, False
-            elif hi_y <= 0.0:
-                p, q, x = -lo_y, -hi_y, False
-            else:
-                p, q, x = hi_y, -lo_y, True
+            p, q, x = _log_ratio_ends(lo_y, hi_y)
             P[e] = p
             Q[e] = q
             P2[e] = p * p
