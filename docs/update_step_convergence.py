@@ -2,6 +2,7 @@
 
     python docs/update_step_convergence.py --out DIR [--routes straight,diverging] [--steps 0.05,0.025]
         [--first-step-seeds 0] [--seeds 0,1,2] [--workers 1] [--only ROUTE:STEP:SEED]
+        [--set run.update_scheme=heun ...]
 
 Runs the ``study paper`` traction case of each route (the section the paper measured, 30 Mt) once per
 update step (``run.update_step_mm``) and irregularity seed, and prints, per route, the maximum depth
@@ -9,6 +10,8 @@ on the named switch rail at every 5 Mt snapshot and at 30 Mt, and per step the m
 seeds, for comparison with the ensemble spread of ``study paper`` (issue 14, item 1;
 ``docs/decisions/wear-loop.md``).
 Finished runs in DIR are reused, interrupted ones resumed, so the script can be stopped and rerun.
+``--set KEY=VALUE`` changes a scenario key in every case (e.g. the update scheme); the run directories
+then carry the values in their names, so cases of different settings can share DIR.
 The figures of ``wear-loop.md`` are printed by this script, not typed.
 """
 
@@ -24,9 +27,10 @@ from turnout_wear.simulation.scenario import default_scenario
 from turnout_wear.simulation.study import PAPER_VALUES, _run_or_reuse, study_cases
 
 
-def _case(route: str, step_mm: float, seed: int):
-    """The study's traction case of ``route`` with update step ``step_mm`` and seed ``seed``."""
-    base = default_scenario().with_overrides({"run.update_step_mm": step_mm})
+def _case(route: str, step_mm: float, seed: int, overrides: dict | None = None):
+    """The study's traction case of ``route`` with update step ``step_mm``, seed ``seed`` and the
+    scenario keys ``overrides``."""
+    base = default_scenario().with_overrides({**(overrides or {}), "run.update_step_mm": step_mm})
     for _route, model, scale, _seed, sc in study_cases(base, routes=(route,), seeds=(seed,)):
         if model == "traction" and scale == 1.0:
             return sc
@@ -41,6 +45,19 @@ def _named_depths(summary: dict, route: str) -> tuple[float, list[float], int]:
     return float(end), [float(v) for v in snaps], int(summary["n_updates"])
 
 
+def _parse_setting(text: str) -> tuple[str, object]:
+    """``KEY=VALUE`` -> (key, value), the value a number where it reads as one."""
+    key, sep, value = text.partition("=")
+    if not sep or not key:
+        raise SystemExit(f"--set needs KEY=VALUE, got {text!r}")
+    for conv in (int, float):
+        try:
+            return key, conv(value)
+        except ValueError:
+            pass
+    return key, value
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", required=True, type=Path)
@@ -50,7 +67,11 @@ def main() -> None:
     ap.add_argument("--first-step-seeds", default="0", help="seeds run at the first step")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--only", default=None, help="run only ROUTE:STEP:SEED (for running cases side by side)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="scenario key for every case (repeatable), e.g. run.update_scheme=heun")
     args = ap.parse_args()
+    overrides = dict(_parse_setting(s) for s in args.set)
+    tag = "".join(f"_{k.split('.')[-1]}-{v}" for k, v in sorted(overrides.items()))
     steps = [float(s) for s in args.steps.split(",")]
     seeds = {st: [int(s) for s in (args.first_step_seeds if i == 0 else args.seeds).split(",")]
              for i, st in enumerate(steps)}
@@ -64,8 +85,8 @@ def main() -> None:
         jobs = [(r, float(st), int(se))]
     results = {}
     for route, step, seed in jobs:
-        d = args.out / f"{route}_step{step:g}_s{seed}"
-        summ = _run_or_reuse(runner, _case(route, step, seed), d, False, None)
+        d = args.out / f"{route}_step{step:g}{tag}_s{seed}"
+        summ = _run_or_reuse(runner, _case(route, step, seed, overrides), d, False, None)
         results[(route, step, seed)] = _named_depths(summ, route)
     if args.only:
         print(json.dumps({args.only: results[jobs[0]]}))
@@ -73,7 +94,8 @@ def main() -> None:
 
     for route in args.routes.split(","):
         sec = PAPER_VALUES[route]["section"]
-        print(f"\n{route} route, `{sec}`, traction model: maximum depth on the switch rail (mm)")
+        setting = f" ({', '.join(f'{k} = {v}' for k, v in sorted(overrides.items()))})" if overrides else ""
+        print(f"\n{route} route, `{sec}`, traction model{setting}: maximum depth on the switch rail (mm)")
         print("\n| update step (mm) | seed | updates | 5, 10, 15, 20, 25 Mt | 30 Mt |")
         print("|---:|---:|---:|---|---:|")
         for step in steps:

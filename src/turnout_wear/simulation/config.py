@@ -82,6 +82,9 @@ class RunConfig:
         Largest accumulated depth on any section that triggers a profile update (m).
     rate_window : int
         Updates over which the wear rate that sizes the next interval is averaged.
+    update_scheme : str
+        "euler" (the wear on the interval's starting profiles) or "heun" (mean with the wear on the
+        predicted profiles).
     min_interval_Mt, max_interval_Mt : float
         Floor and cap on the traffic between two updates (Mt).
     snapshot_every_Mt : float
@@ -95,6 +98,7 @@ class RunConfig:
     unit_passes_per_train: float
     update_step_m: float
     rate_window: int
+    update_scheme: str
     min_interval_Mt: float
     max_interval_Mt: float
     snapshot_every_Mt: float
@@ -289,7 +293,7 @@ def scenario_si(values: Mapping[str, Mapping[str, Any]], design_speed_kmh: Mappi
         run=RunConfig(
             tonnage_Mt=float(r["tonnage_Mt"]), train_mass_kg=float(r["train_mass_t"]) * 1e3,
             unit_passes_per_train=float(r["unit_passes_per_train"]), update_step_m=float(r["update_step_mm"]) * 1e-3,
-            rate_window=int(r["rate_window"]), min_interval_Mt=float(r["min_interval_Mt"]),
+            rate_window=int(r["rate_window"]), update_scheme=str(r["update_scheme"]), min_interval_Mt=float(r["min_interval_Mt"]),
             max_interval_Mt=float(r["max_interval_Mt"]), snapshot_every_Mt=float(r["snapshot_every_Mt"]),
             max_updates=int(r["max_updates"]),
         ),

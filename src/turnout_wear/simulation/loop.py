@@ -141,6 +141,7 @@ def run_loop(
     min_interval_Mt: float = 0.0,
     max_interval_Mt: float = float("inf"),
     fingerprint: dict | None = None,
+    scheme: str = "euler",
 ) -> LoopResult:
     """Run the wear loop to ``tonnage_Mt``.
 
@@ -179,11 +180,22 @@ def run_loop(
         1/``rate_window`` share of the mean), so the applied wear is unbiased, and it is the current
         profiles' wear (no lag). A draw above the mean changes the profiles by more than the step; it
         is held to :data:`OVERSHOOT` steps. 1 reproduces the unaveraged loop exactly.
+    scheme : {"euler", "heun"}
+        How the wear of an interval is integrated. ``"euler"``: the current call's per-passage depth
+        over the whole interval (first order in the step). ``"heun"`` (explicit trapezoidal rule, a
+        predictor-corrector): the interval is sized as for Euler, the profiles it predicts are formed,
+        a second call gives the wear on them, and the mean of both calls' depths is applied (held again
+        to :data:`OVERSHOOT` steps): second order in the step for a smooth wear law, and two draws of a
+        varied passage ensemble per interval instead of one. Its calls are numbered ``2 k`` (predictor)
+        and ``2 k + 1`` (corrector) for update ``k``, so a resumed run repeats an uninterrupted one.
     min_interval_Mt, max_interval_Mt : float
         Floor and cap on the traffic of one interval (Mt): the floor bounds the number of updates
         when one draw wears fast, the cap keeps the wear rate sampled on slowly wearing profiles. With
         the floor, the step may be exceeded in that interval (recorded in the history).
     """
+    if scheme not in ("euler", "heun"):
+        raise ValueError(f"scheme must be 'euler' or 'heun', got {scheme!r}")
+    calls_per_update = 2 if scheme == "heun" else 1
     if rate_window < 1:
         raise ValueError(f"rate_window must be >= 1, got {rate_window}")
     if not (0.0 <= min_interval_Mt <= max_interval_Mt):
@@ -207,7 +219,7 @@ def run_loop(
             break
         t0 = time.perf_counter()
         try:
-            pw = engine.wear_per_passage(sections, update_index=len(history))
+            pw = engine.wear_per_passage(sections, update_index=calls_per_update * len(history))
         except (ContactLossError, ConvergenceError) as exc:
             # the worn geometry no longer carries the train (flange climb, contact lost) or cannot be
             # solved: that is a result (grind before this tonnage), so the run ends with what it has
@@ -227,11 +239,28 @@ def run_loop(
             # OVERSHOOT steps (the interval is then shorter, as without a window)
             n_total = min(update_step / dmax_rate, OVERSHOOT * update_step / dmax)
             n_total = min(max(n_total, min_interval_Mt / mt_per_passage), max_interval_Mt / mt_per_passage)
+        applied = pw.depth
+        if scheme == "heun" and dmax > 0.0:
+            try:
+                pw2 = _corrector_call(engine, sections, pw.depth, n_total, 2 * len(history) + 1)
+            except (ContactLossError, ConvergenceError) as exc:
+                # the profiles this interval predicts no longer carry the train: stop before it
+                reason = f"stopped at {tonnage:.3f} Mt (on the profiles predicted for the next interval): {exc}"
+                break
+            for k, v in pw2.timings.items():
+                stage_time[k] = stage_time.get(k, 0.0) + v
+            pw.timings = {k: pw.timings.get(k, 0.0) + pw2.timings.get(k, 0.0)
+                          for k in set(pw.timings) | set(pw2.timings)}
+            recent = (recent + [pw2.depth])[-rate_window:]
+            applied = mean_rate([pw.depth, pw2.depth])
+            dmax = max_increment(applied)
+            # the mean may exceed the predictor's draw: the interval is held to OVERSHOOT steps again
+            n_total = min(n_total, OVERSHOOT * update_step / dmax) if dmax > 0.0 else n_total
         remaining = n_total
         while remaining > 1e-12 * n_total and tonnage < tonnage_Mt - _EPS_MT:
             nxt = _next_snapshot(tonnage, snapshot_every_Mt)
             n = min(remaining, (nxt - tonnage) / mt_per_passage, (tonnage_Mt - tonnage) / mt_per_passage)
-            _apply(sections, pw.depth, n)
+            _apply(sections, applied, n)
             remaining -= n
             tonnage += n * mt_per_passage
             if abs(tonnage - nxt) < 1e-6 or abs(tonnage - tonnage_Mt) < 1e-6:
@@ -257,6 +286,20 @@ def run_loop(
         for k, v in _snapshot(sections).items():
             snap_d[k].append(v)
     return LoopResult(sections, tonnage, len(history), history, snap_t, snap_d, stage_time, reason)
+
+
+def _corrector_call(engine: PassageEngine, sections: list[SectionState], depth: dict[str, list[np.ndarray]],
+                    n_passages: float, call_index: int) -> PassageWear:
+    """Heun's corrector: the engine's wear on the profiles after ``n_passages`` of ``depth``; the
+    sections are left as they were (their depths and cached profiles restored), also on an error."""
+    saved = [[(c.depth.copy(), c._current) for c in s.components] for s in sections]
+    try:
+        _apply(sections, depth, n_passages)
+        return engine.wear_per_passage(sections, update_index=call_index)
+    finally:
+        for s, comps in zip(sections, saved, strict=True):
+            for c, (d, cur) in zip(s.components, comps, strict=True):
+                c.depth, c._current = d, cur
 
 
 # ---------------------------------------------------------------------------------------- checkpoints

@@ -71,6 +71,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
                            "the largest per-passage wear averaged over this many recent updates (their "
                            "passages); 1 sizes it by the current passages alone, which with varied passages "
                            "runs at their harmonic-mean rate (biased low)", kind=int, minimum=1, maximum=50),
+        "update_scheme": Key("euler", "how an interval's wear is integrated: 'euler' applies the wear of the "
+                             "passages on the profiles at its start (one engine call per update, first order in "
+                             "the step); 'heun' also simulates passages on the profiles the interval predicts and "
+                             "applies the mean of both (two engine calls, second order, and two draws of the "
+                             "passage ensemble per interval)", kind=str, choices=("euler", "heun")),
         "min_interval_Mt": Key(0.0, "floor on the traffic between two profile updates, Mt (0: none)", minimum=0.0),
         "max_interval_Mt": Key(5.0, "cap on the traffic between two profile updates, Mt", minimum=0.0,
                                exclusive_min=True),
@@ -438,7 +443,8 @@ class WorkEstimate:
     min_updates : int
         Updates the run certainly needs to reach its tonnage (``tonnage / max_interval``).
     passages : int
-        Simulated passages: ``updates x dynamics.realisations`` (multibody) or ``updates``.
+        Simulated passages: engine calls (``updates``, twice that with ``run.update_scheme = "heun"``) x
+        ``dynamics.realisations`` (multibody), or the engine calls.
     steps_per_passage : float
         Integration steps of one multibody passage, at least ``MIN_PASSAGE_M / speed / time_step``
         (0 for the quasi-static model, which does not integrate).
@@ -471,12 +477,13 @@ def estimate_work(values: dict) -> WorkEstimate:
         by_rate = min(by_rate, tonnage / run["min_interval_Mt"])
     updates = int(min(run["max_updates"], max(min_updates, math.ceil(by_rate))))
     dyn = values["dynamics"]
+    calls = updates * (2 if run["update_scheme"] == "heun" else 1)
     if dyn["model"] == "multibody":
-        passages = updates * dyn["realisations"]
+        passages = calls * dyn["realisations"]
         dt = dyn["time_step_s"] or auto_time_step(_speed_kmh(values) / 3.6)
         steps_per_passage = MIN_PASSAGE_M / (_speed_kmh(values) / 3.6) / dt
     else:
-        passages, steps_per_passage = updates, 0.0
+        passages, steps_per_passage = calls, 0.0
     n_snap = math.floor(tonnage / run["snapshot_every_Mt"] + 1e-9) + 2  # 0, every step, and the end
     results = n_snap * SNAPSHOT_BYTES * 500.0 / values["turnout"]["section_spacing_mm"]
     return WorkEstimate(updates, min_updates, passages, steps_per_passage, passages * steps_per_passage, results)

@@ -215,3 +215,81 @@ def test_resume_with_a_rate_window_repeats_the_uninterrupted_run(tmp_path):
     res = run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=5e-5,
                    snapshot_every_Mt=5.0, max_updates=10_000, checkpoint_dir=d, resume=True, rate_window=3)
     assert np.array_equal(res.sections[0].components[0].depth, full.sections[0].components[0].depth)
+
+
+# ------------------------------------------------------------------------------ Heun's update scheme
+def test_heun_scheme_converges_to_the_closed_form_second_order():
+    """The trapezoidal predictor-corrector on the saturating law: halving the step divides the error
+    by about 4 (second order), against 2 for Euler, and its error at the coarsest step is below
+    Euler's at the finest."""
+    n = 30e6 / 850
+    errs, euler_fine = [], None
+    for step in (2e-4, 1e-4, 5e-5):
+        eng = SaturatingEngine()
+        errs.append(abs(run(eng, step, scheme="heun").sections[0].max_depth - eng.exact(n)))
+    eng = SaturatingEngine()
+    euler_fine = abs(run(eng, 5e-5).sections[0].max_depth - eng.exact(n))
+    assert errs[0] > errs[1] > errs[2]
+    assert errs[0] / errs[1] > 3.0 and errs[1] / errs[2] > 3.0
+    assert errs[0] < euler_fine
+
+
+def test_heun_scheme_makes_two_calls_per_update_and_numbers_them():
+    class Recording(SaturatingEngine):
+        def __init__(self):
+            super().__init__()
+            self.indices = []
+
+        def wear_per_passage(self, secs, update_index=0):
+            self.indices.append(update_index)
+            return super().wear_per_passage(secs, update_index)
+
+    eng = Recording()
+    res = run(eng, 5e-5, tonnage=5.0, scheme="heun")
+    assert eng.indices == list(range(2 * res.n_updates))
+
+
+def test_heun_scheme_holds_the_overshoot_and_the_cap():
+    from turnout_wear.simulation.loop import OVERSHOOT
+
+    res = run(NoisyEngine(), 5e-5, rate_window=3, max_interval_Mt=0.5, scheme="heun")
+    for rec in res.history:
+        assert (rec.tonnage_end_Mt - rec.tonnage_start_Mt) <= 0.5 + 1e-9
+        assert rec.passages * rec.max_depth_per_passage_m <= OVERSHOOT * 5e-5 * (1 + 1e-9)
+
+
+def test_heun_corrector_failure_stops_before_the_interval_with_the_sections_untouched():
+    """A contact loss on the profiles an interval predicts ends the run at the interval's start: the
+    depths are the previous updates' (a constant rate: exactly 2 steps) and the corrector's trial
+    profiles are not kept."""
+    from turnout_wear.errors import ContactLossError
+
+    rate = 1e-8
+
+    class DerailsOnPrediction:
+        def wear_per_passage(self, secs, update_index=0):
+            if update_index == 5:
+                raise ContactLossError("wheelset left the contact table", 4.97, 8.1, "car1_ws1_left")
+            return PassageWear({s.name: [np.full(s.components[0].depth.shape, rate)] for s in secs})
+
+    res = run(DerailsOnPrediction(), 5e-5, scheme="heun")
+    assert res.n_updates == 2 and "predicted" in res.stopped_reason
+    assert res.sections[0].max_depth == pytest.approx(2 * 5e-5, rel=1e-9)
+    assert np.abs(res.sections[0].components[0].current().z).max() == pytest.approx(2 * 5e-5, rel=1e-6)
+    assert res.tonnage_Mt == pytest.approx(2 * 5e-5 / rate * 850e-6)
+
+
+def test_resume_with_heun_repeats_the_uninterrupted_run(tmp_path):
+    full = run(NoisyEngine(), 5e-5, tonnage=5.0, rate_window=3, scheme="heun")
+    d = tmp_path / "ck"
+    kw = dict(tonnage_Mt=5.0, train_mass_t=850.0, update_step=5e-5, snapshot_every_Mt=5.0,
+              checkpoint_dir=d, rate_window=3, scheme="heun")
+    run_loop(NoisyEngine(), sections(), max_updates=4, **kw)
+    res = run_loop(NoisyEngine(), sections(), max_updates=10_000, resume=True, **kw)
+    assert np.array_equal(res.sections[0].components[0].depth, full.sections[0].components[0].depth)
+    assert res.n_updates == full.n_updates
+
+
+def test_unknown_scheme_is_refused():
+    with pytest.raises(ValueError, match="scheme"):
+        run(SaturatingEngine(), 5e-5, scheme="rk4")

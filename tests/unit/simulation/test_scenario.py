@@ -208,3 +208,14 @@ def test_scenario_encodings_and_unknown_turnout_or_vehicle(tmp_path):
         parse_scenario('[turnout]\nname = "CN-18"\n')
     with pytest.raises(ScenarioError, match="vehicle.parameters"):
         parse_scenario('[vehicle]\nparameters = "crh999"\n')
+
+
+def test_heun_update_scheme_doubles_the_estimated_passages_and_unknown_schemes_are_refused():
+    from turnout_wear.simulation.scenario import estimate_work
+
+    euler = default_scenario()
+    heun = euler.with_overrides({"run.update_scheme": "heun"})
+    e, h = estimate_work(euler.values), estimate_work(heun.values)
+    assert h.updates == e.updates and h.passages == 2 * e.passages and h.steps == pytest.approx(2 * e.steps)
+    with pytest.raises(ScenarioError, match="update_scheme"):
+        euler.with_overrides({"run.update_scheme": "rk4"})
