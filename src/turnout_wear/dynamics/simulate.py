@@ -8,6 +8,7 @@ integrates with the classic fourth-order Runge-Kutta method at a fixed step (see
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
 
@@ -61,9 +62,24 @@ def _newton_step(J: np.ndarray, r: np.ndarray) -> np.ndarray:
     to the largest singular value: 1.5e-7 for the 4-car train and 1.3e-7 for one car (stiff
     coordinates), 1e-19 to 1e-14 for a rigid-bogie rig's free translation: the cut lies three orders
     of magnitude from either.
+
+    The SVD runs on one BLAS thread: OpenBLAS starts one thread per CPU, and the 4-car train's
+    220 x 220 SVD took 3.4 ms on one thread against 7.6 ms on two, with pauses of 0.1-0.6 s when
+    another process (a wear-loop worker, a second run) held the other core; the step is the same to
+    the last bit (measured 2026-12-25, AMD EPYC, 2 cores, OpenBLAS 0.3.31).
     """
-    step, *_ = np.linalg.lstsq(J, -r, rcond=_FREE_MODE_RCOND)
+    with _blas_controller().limit(limits=1, user_api="blas"):
+        step, *_ = np.linalg.lstsq(J, -r, rcond=_FREE_MODE_RCOND)
     return step
+
+
+@functools.lru_cache(maxsize=1)
+def _blas_controller():
+    """The process's BLAS thread pools (threadpoolctl), found once: a limit through it costs 15 us,
+    against 0.4 ms for a fresh ``threadpool_limits``."""
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
 
 
 def static_equilibrium(sys_: System, tol: float = 1e-9, max_iter: int = 30, y0: float = 0.0,

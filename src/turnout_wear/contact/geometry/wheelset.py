@@ -20,7 +20,7 @@ from __future__ import annotations
 import hashlib
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -388,10 +388,23 @@ class Prepared:
         return pack(self)
 
 
-def prepare(wheelset: WheelsetGeometry, section: TrackSection) -> Prepared:
-    """Prepare a wheelset on a section for the search kernels."""
+@lru_cache(maxsize=16)
+def prepared_wheels(wheelset: WheelsetGeometry) -> tuple[PreparedWheel, PreparedWheel]:
+    """Both wheels of ``wheelset`` prepared (:func:`prepare_wheel`), once per wheelset object: they do
+    not depend on the section, and a wear update prepares every worn section with the same wheels. The
+    arrays are read-only, since every section prepared with this wheelset shares them."""
     wl = prepare_wheel(wheelset.left, "left", wheelset.flange_back, wheelset.r0_left, wheelset.taping("left"))
     wr = prepare_wheel(wheelset.wheel, "right", wheelset.flange_back, wheelset.r0, wheelset.taping("right"))
+    for w in (wl, wr):
+        for v in vars(w).values():
+            if isinstance(v, np.ndarray):
+                v.setflags(write=False)
+    return wl, wr
+
+
+def prepare(wheelset: WheelsetGeometry, section: TrackSection) -> Prepared:
+    """Prepare a wheelset on a section for the search kernels."""
+    wl, wr = prepared_wheels(wheelset)
     rl = prepare_rail(section, "left")
     rr = prepare_rail(section, "right")
     return Prepared((wl, wr), (rl, rr), 0.5 * (wheelset.r0 + wheelset.r0_left))
