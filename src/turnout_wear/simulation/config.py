@@ -81,7 +81,8 @@ class RunConfig:
     update_step_m : float
         Largest accumulated depth on any section that triggers a profile update (m).
     rate_window : int
-        Updates over which the wear rate that sizes the next interval is averaged.
+        Engine calls over which the wear rate that sizes the next interval is averaged (one per
+        update, two with Heun).
     update_scheme : str
         "euler" (the wear on the interval's starting profiles) or "heun" (mean with the wear on the
         predicted profiles).

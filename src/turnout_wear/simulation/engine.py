@@ -158,8 +158,9 @@ class WearEngine:
     def wear_per_passage(self, sections: list[SectionState], update_index: int = 0) -> PassageWear:
         """Smoothed wear depth of one train passage on every section (m per passage).
 
-        ``update_index`` is the number of profile updates before this call (the wear loop's
-        ``len(history)``); the passage model derives the seeds of its irregularity realisations from it,
+        ``update_index`` numbers the engine calls (the wear loop's ``len(history)``, or ``2 len(history)``
+        and ``2 len(history) + 1`` with Heun's scheme); the passage model derives the seeds of its
+        irregularity realisations from it,
         so a run is reproducible and a resumed run repeats an uninterrupted one.
         """
 

@@ -60,9 +60,11 @@ class PassageWear:
 class PassageEngine(Protocol):
     """Computes the wear of one passage on the current profiles of all sections.
 
-    ``update_index`` is the number of profile updates before the call (``len(history)``, also after a
-    resume): an engine that varies its passages (track irregularity realisations) derives its seeds from
-    it, so that a resumed run repeats an uninterrupted one.
+    ``update_index`` numbers the engine calls: the number of profile updates before the call
+    (``len(history)``, also after a resume) with the Euler scheme, ``2 len(history)`` for Heun's
+    predictor and ``2 len(history) + 1`` for its corrector. An engine that varies its passages (track
+    irregularity realisations) derives its seeds from it, so that a resumed run repeats an
+    uninterrupted one.
     """
 
     def wear_per_passage(self, sections: list[SectionState], update_index: int = 0) -> PassageWear: ...
@@ -158,7 +160,7 @@ def run_loop(
     snapshot_every_Mt : float
         Record the profiles every this many Mt.
     max_updates : int
-        Safety limit on engine calls.
+        Safety limit on profile updates (the engine calls are as many, twice as many with Heun).
     checkpoint_dir : Path, optional
         Where to write a checkpoint after every update.
     resume : bool
@@ -170,7 +172,8 @@ def run_loop(
         checkpoint written for anything else is refused (:class:`~turnout_wear.errors.CheckpointError`).
     rate_window : int
         Update control: the interval is ``update_step`` divided by the largest per-passage depth
-        *averaged over the last* ``rate_window`` *engine calls* (:func:`mean_rate`), while the depth
+        *averaged over the last* ``rate_window`` *engine calls* (:func:`mean_rate`; with Heun both
+        calls of an update count, so the default 4 spans two updates), while the depth
         applied is the current call's. With varied passages (irregularity realisations) one call is
         one draw from the passage ensemble; sized by its own peak (``rate_window = 1``), every
         interval takes exactly one step whatever the draw, so fast draws get short intervals and slow
@@ -241,6 +244,8 @@ def run_loop(
             n_total = min(max(n_total, min_interval_Mt / mt_per_passage), max_interval_Mt / mt_per_passage)
         applied = pw.depth
         if scheme == "heun" and dmax > 0.0:
+            # the corrector is evaluated where the applied interval ends: at the target if it comes first
+            n_total = min(n_total, (tonnage_Mt - tonnage) / mt_per_passage)
             try:
                 pw2 = _corrector_call(engine, sections, pw.depth, n_total, 2 * len(history) + 1)
             except (ContactLossError, ConvergenceError) as exc:
@@ -250,12 +255,15 @@ def run_loop(
             for k, v in pw2.timings.items():
                 stage_time[k] = stage_time.get(k, 0.0) + v
             pw.timings = {k: pw.timings.get(k, 0.0) + pw2.timings.get(k, 0.0)
-                          for k in set(pw.timings) | set(pw2.timings)}
+                          for k in dict.fromkeys([*pw.timings, *pw2.timings])}
             recent = (recent + [pw2.depth])[-rate_window:]
             applied = mean_rate([pw.depth, pw2.depth])
-            dmax = max_increment(applied)
+            dmax = max_increment(applied)  # > 0: at least half the predictor's
             # the mean may exceed the predictor's draw: the interval is held to OVERSHOOT steps again
-            n_total = min(n_total, OVERSHOOT * update_step / dmax) if dmax > 0.0 else n_total
+            # (the floor still wins, as for Euler); the corrector then lies beyond the shortened
+            # interval's end, a local error of order step x shortening, rare (a corrector draw far
+            # above the predictor's)
+            n_total = min(n_total, max(OVERSHOOT * update_step / dmax, min_interval_Mt / mt_per_passage))
         remaining = n_total
         while remaining > 1e-12 * n_total and tonnage < tonnage_Mt - _EPS_MT:
             nxt = _next_snapshot(tonnage, snapshot_every_Mt)

@@ -68,8 +68,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
                               "(1 um to 1 mm; with run.max_updates and the dynamics keys it sets the run's work, "
                               "which is estimated and bounded when the scenario is read)", minimum=0.001, maximum=1.0),
         "rate_window": Key(4, "update control: the traffic between two profile updates is the update step over "
-                           "the largest per-passage wear averaged over this many recent updates (their "
-                           "passages); 1 sizes it by the current passages alone, which with varied passages "
+                           "the largest per-passage wear averaged over this many recent engine calls (one per "
+                           "update, two with run.update_scheme = 'heun'); 1 sizes it by the current passages alone, which with varied passages "
                            "runs at their harmonic-mean rate (biased low)", kind=int, minimum=1, maximum=50),
         "update_scheme": Key("euler", "how an interval's wear is integrated: 'euler' applies the wear of the "
                              "passages on the profiles at its start (one engine call per update, first order in "
@@ -438,7 +438,7 @@ class WorkEstimate:
     Attributes
     ----------
     updates : int
-        Engine calls (profile updates): ``min(run.max_updates, max(tonnage / max_interval,
+        Profile updates: ``min(run.max_updates, max(tonnage / max_interval,
         tonnage x upper wear rate x coefficient_scale / update_step))``, an upper estimate.
     min_updates : int
         Updates the run certainly needs to reach its tonnage (``tonnage / max_interval``).

@@ -210,11 +210,13 @@ def test_no_interval_wears_more_than_the_overshoot_and_the_cap_holds():
 def test_resume_with_a_rate_window_repeats_the_uninterrupted_run(tmp_path):
     full = run(NoisyEngine(), 5e-5, tonnage=5.0, rate_window=3)
     d = tmp_path / "ck"
-    run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=5e-5,
-             snapshot_every_Mt=5.0, max_updates=4, checkpoint_dir=d, rate_window=3)
+    first = run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=5e-5,
+                     snapshot_every_Mt=5.0, max_updates=1, checkpoint_dir=d, rate_window=3)
+    assert "max_updates" in first.stopped_reason and full.n_updates > 2
     res = run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=5e-5,
                    snapshot_every_Mt=5.0, max_updates=10_000, checkpoint_dir=d, resume=True, rate_window=3)
     assert np.array_equal(res.sections[0].components[0].depth, full.sections[0].components[0].depth)
+    assert res.n_updates == full.n_updates
 
 
 # ------------------------------------------------------------------------------ Heun's update scheme
@@ -249,13 +251,63 @@ def test_heun_scheme_makes_two_calls_per_update_and_numbers_them():
     assert eng.indices == list(range(2 * res.n_updates))
 
 
+class CorrectorBurstEngine(SaturatingEngine):
+    """The saturating law times 0.25 on Heun's predictor calls (even indices) and 4 on its correctors
+    (odd): the mean of an update's two calls is far above its predictor's draw."""
+
+    def wear_per_passage(self, secs, update_index=0):
+        pw = super().wear_per_passage(secs, update_index)
+        f = 0.25 if update_index % 2 == 0 else 4.0
+        return PassageWear({k: [f * a for a in v] for k, v in pw.depth.items()}, pw.timings)
+
+
 def test_heun_scheme_holds_the_overshoot_and_the_cap():
+    """No interval changes a profile by more than OVERSHOOT steps, also where the corrector's draw is
+    16 times the predictor's (the interval sized by the predictor is shortened again), and no interval
+    exceeds the cap; the history records the applied mean's peak and the passages applied."""
     from turnout_wear.simulation.loop import OVERSHOOT
 
-    res = run(NoisyEngine(), 5e-5, rate_window=3, max_interval_Mt=0.5, scheme="heun")
-    for rec in res.history:
-        assert (rec.tonnage_end_Mt - rec.tonnage_start_Mt) <= 0.5 + 1e-9
-        assert rec.passages * rec.max_depth_per_passage_m <= OVERSHOOT * 5e-5 * (1 + 1e-9)
+    for engine, cap, window in ((NoisyEngine(), 0.5, 3), (CorrectorBurstEngine(), 0.5, 3),
+                                (CorrectorBurstEngine(), 1e9, 1)):
+        res = run(engine, 5e-5, rate_window=window, max_interval_Mt=cap, scheme="heun")
+        applied = [rec.passages * rec.max_depth_per_passage_m for rec in res.history]
+        for rec, a in zip(res.history, applied, strict=True):
+            assert (rec.tonnage_end_Mt - rec.tonnage_start_Mt) <= cap + 1e-9
+            assert a <= OVERSHOOT * 5e-5 * (1 + 1e-9)
+    # sized by the predictor alone (window 1) and without the cap, the bursting corrector's re-cap is
+    # what binds: intervals of exactly OVERSHOOT steps
+    assert sum(abs(a - OVERSHOOT * 5e-5) < 1e-12 * OVERSHOOT * 5e-5 for a in applied[:-1]) >= len(applied) // 2
+
+
+def test_heun_scheme_keeps_the_floor_and_ends_its_last_interval_at_the_target():
+    """The floor on the interval wins over the re-cap, as for Euler: no interval but the last is
+    shorter than 6 Mt, although the bursting corrector then changes the profiles by more than
+    OVERSHOOT steps; and the last interval's corrector is evaluated at the target: an engine that
+    records the depth of the profiles it sees never sees more than the final depth."""
+    from turnout_wear.simulation.loop import OVERSHOOT
+
+    res = run(CorrectorBurstEngine(), 5e-5, min_interval_Mt=6.0, scheme="heun")
+    widths = [rec.tonnage_end_Mt - rec.tonnage_start_Mt for rec in res.history]
+    assert min(widths[:-1]) >= 6.0 - 1e-9 and res.tonnage_Mt == pytest.approx(30.0)
+    assert any(rec.passages * rec.max_depth_per_passage_m > 1.5 * OVERSHOOT * 5e-5 for rec in res.history)
+
+    class Seeing(SaturatingEngine):
+        def __init__(self):
+            super().__init__()
+            self.peaks = []
+
+        def wear_per_passage(self, secs, update_index=0):
+            self.peaks.append(secs[0].components[0].depth.max())
+            return super().wear_per_passage(secs, update_index)
+
+    eng = Seeing()
+    res = run(eng, 1e-4, tonnage=29.0, scheme="heun")
+    assert res.tonnage_Mt == pytest.approx(29.0)
+    # the last corrector saw the Euler prediction over exactly the traffic left to the target
+    last = res.history[-1]
+    d0 = eng.peaks[-2]
+    expected = d0 + eng.r0 / (1 + d0 / eng.d0) * (29.0 - last.tonnage_start_Mt) / 850e-6
+    assert eng.peaks[-1] == pytest.approx(expected, rel=1e-9)
 
 
 def test_heun_corrector_failure_stops_before_the_interval_with_the_sections_untouched():
@@ -268,6 +320,8 @@ def test_heun_corrector_failure_stops_before_the_interval_with_the_sections_unto
 
     class DerailsOnPrediction:
         def wear_per_passage(self, secs, update_index=0):
+            for sec in secs:
+                sec.current_profiles()  # the worn profiles are cached, as the real engine does
             if update_index == 5:
                 raise ContactLossError("wheelset left the contact table", 4.97, 8.1, "car1_ws1_left")
             return PassageWear({s.name: [np.full(s.components[0].depth.shape, rate)] for s in secs})
@@ -284,7 +338,8 @@ def test_resume_with_heun_repeats_the_uninterrupted_run(tmp_path):
     d = tmp_path / "ck"
     kw = dict(tonnage_Mt=5.0, train_mass_t=850.0, update_step=5e-5, snapshot_every_Mt=5.0,
               checkpoint_dir=d, rate_window=3, scheme="heun")
-    run_loop(NoisyEngine(), sections(), max_updates=4, **kw)
+    first = run_loop(NoisyEngine(), sections(), max_updates=1, **kw)
+    assert "max_updates" in first.stopped_reason and full.n_updates > 2
     res = run_loop(NoisyEngine(), sections(), max_updates=10_000, resume=True, **kw)
     assert np.array_equal(res.sections[0].components[0].depth, full.sections[0].components[0].depth)
     assert res.n_updates == full.n_updates
