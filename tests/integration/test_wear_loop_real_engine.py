@@ -49,6 +49,10 @@ def test_halving_the_update_step_with_the_real_engine(tmp_path):
     pa, pb = (xr.open_dataset(tmp_path / k / "results.nc")["update_passages"].values for k in "ab")
     assert pb[0] == pytest.approx(0.5 * pa[0], rel=1e-9)
     assert abs(da - db) / db < 0.5
+    # every interval names the section that set it, one of the run's sections
+    ds = xr.open_dataset(tmp_path / "a" / "results.nc")
+    names = {str(v).split("/")[0] for v in ds["section"].values}
+    assert ds["update_max_section"].size == pa.size and set(map(str, ds["update_max_section"].values)) <= names
 
 
 def test_killed_run_resumes_to_the_same_result(tmp_path):

@@ -30,7 +30,7 @@ from typing import Protocol
 import numpy as np
 
 from turnout_wear.errors import CheckpointError, ContactLossError, ConvergenceError
-from turnout_wear.simulation.state import SectionState, max_increment
+from turnout_wear.simulation.state import SectionState, deepest_section, max_increment
 
 #: Tolerance on tonnage comparisons (Mt).
 _EPS_MT = 1e-9
@@ -80,6 +80,9 @@ class UpdateRecord:
     passages: float
     max_depth_per_passage_m: float
     timings: dict
+    #: The section whose depth per passage is the largest (it sets the interval); "" if none wears
+    #: (and in checkpoints written before it was recorded).
+    max_section: str = ""
 
 
 @dataclass
@@ -278,7 +281,8 @@ def run_loop(
                     snap_d[k].append(v)
         stage_time["update"] = stage_time.get("update", 0.0) + (time.perf_counter() - t0) - sum(pw.timings.values())
         history.append(
-            UpdateRecord(len(history), start, tonnage, n_total - max(remaining, 0.0), dmax, dict(pw.timings))
+            UpdateRecord(len(history), start, tonnage, n_total - max(remaining, 0.0), dmax, dict(pw.timings),
+                         deepest_section(applied))
         )
         if checkpoint_dir is not None:
             save_checkpoint(checkpoint_dir, sections, tonnage, history, snap_t, snap_d, stage_time,

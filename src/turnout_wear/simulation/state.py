@@ -140,3 +140,14 @@ def max_increment(increments: dict[str, list[np.ndarray]]) -> float:
             if d.size:
                 best = max(best, float(np.max(d)))
     return best
+
+
+def deepest_section(increments: dict[str, list[np.ndarray]]) -> str:
+    """Name of the section holding the largest depth of ``increments`` ("" if nothing wears): where
+    the wear of an update interval is deepest, i.e. which section sets the interval's length."""
+    best, name = 0.0, ""
+    for sec, comps in increments.items():
+        for d in comps:
+            if d.size and float(np.max(d)) > best:
+                best, name = float(np.max(d)), sec
+    return name

@@ -348,3 +348,18 @@ def test_resume_with_heun_repeats_the_uninterrupted_run(tmp_path):
 def test_unknown_scheme_is_refused():
     with pytest.raises(ValueError, match="scheme"):
         run(SaturatingEngine(), 5e-5, scheme="rk4")
+
+
+def test_history_names_the_section_that_sets_each_interval():
+    """Section "a" wears twice as fast as "b" in the saturating law: it sets every interval; with the
+    rates swapped, "b" does."""
+    res = run(SaturatingEngine(), 5e-5, tonnage=5.0)
+    assert res.history and all(rec.max_section == "a" for rec in res.history)
+
+    class Swapped(SaturatingEngine):
+        def wear_per_passage(self, secs, update_index=0):
+            pw = super().wear_per_passage(secs, update_index)
+            return PassageWear({"a": pw.depth["b"], "b": pw.depth["a"]}, pw.timings)
+
+    res = run(Swapped(), 5e-5, tonnage=5.0, scheme="heun")
+    assert res.history and all(rec.max_section == "b" for rec in res.history)
