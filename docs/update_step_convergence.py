@@ -26,6 +26,9 @@ from turnout_wear.simulation.api import run_scenario
 from turnout_wear.simulation.scenario import default_scenario
 from turnout_wear.simulation.study import PAPER_VALUES, _run_or_reuse, study_cases
 
+#: Traffic of the study's cases (Mt).
+TONNAGE_MT = 30.0
+
 
 def _case(route: str, step_mm: float, seed: int, overrides: dict | None = None):
     """The study's traction case of ``route`` with update step ``step_mm``, seed ``seed`` and the
@@ -37,12 +40,13 @@ def _case(route: str, step_mm: float, seed: int, overrides: dict | None = None):
     raise AssertionError("study_cases gave no traction case")
 
 
-def _named_depths(summary: dict, route: str) -> tuple[float, list[float], int]:
-    """Maximum depth (mm) on the section's named rail at the end, at every snapshot, and the updates."""
+def _named_depths(summary: dict, route: str) -> tuple[float, list[float], int, float]:
+    """Maximum depth (mm) on the section's named rail at the end, at every snapshot, the updates, and
+    the tonnage reached (Mt; below the target when the run stopped, e.g. on a contact loss)."""
     sec = summary["sections"][PAPER_VALUES[route]["section"]]
     end = sec.get("max_depth_named_rail_mm", sec["max_depth_mm"])
     snaps = sec.get("max_depth_named_rail_at_snapshots_mm") or sec.get("max_depth_at_snapshots_mm") or []
-    return float(end), [float(v) for v in snaps], int(summary["n_updates"])
+    return float(end), [float(v) for v in snaps], int(summary["n_updates"]), float(summary["tonnage_Mt"])
 
 
 def _parse_setting(text: str) -> tuple[str, object]:
@@ -100,13 +104,20 @@ def main() -> None:
         print("|---:|---:|---:|---|---:|")
         for step in steps:
             for seed in seeds[step]:
-                end, snaps, n = results[(route, step, seed)]
-                print(f"| {step:g} | {seed} | {n} | {', '.join(f'{v:.3f}' for v in snaps[1:-1])} | {end:.3f} |")
+                end, snaps, n, reached = results[(route, step, seed)]
+                full = reached >= TONNAGE_MT - 1e-6
+                # a run that stopped early has its final state as the last snapshot
+                inner = snaps[1:-1]
+                last = f"{end:.3f}" if full else f"stopped at {reached:.2f} Mt: {end:.3f} there"
+                print(f"| {step:g} | {seed} | {n} | {', '.join(f'{v:.3f}' for v in inner)} | {last} |")
         for step in steps:
-            ends = [results[(route, step, s)][0] for s in seeds[step]]
+            done = [s for s in seeds[step] if results[(route, step, s)][3] >= TONNAGE_MT - 1e-6]
+            ends = [results[(route, step, s)][0] for s in done]
+            stopped = [s for s in seeds[step] if s not in done]
             sd = f" ± {statistics.stdev(ends):.3f} (sd)" if len(ends) > 1 else ""
-            print(f"- step {step:g} mm: {statistics.fmean(ends):.3f}{sd} mm over seeds "
-                  f"{', '.join(map(str, seeds[step]))}")
+            mean = f"{statistics.fmean(ends):.3f}{sd} mm over seeds {', '.join(map(str, done))}" if ends else "no run"
+            note = f"; seed(s) {', '.join(map(str, stopped))} stopped before {TONNAGE_MT:g} Mt" if stopped else ""
+            print(f"- step {step:g} mm: {mean} (the runs that reached {TONNAGE_MT:g} Mt){note}")
 
 
 if __name__ == "__main__":
