@@ -132,22 +132,24 @@ class SectionState:
         return max((float(c.depth.max()) for c in self.components), default=0.0)
 
 
-def max_increment(increments: dict[str, list[np.ndarray]]) -> float:
-    """Largest depth in a set of per-section, per-component depth increments (m)."""
-    best = 0.0
-    for comps in increments.values():
+def _deepest(increments: dict[str, list[np.ndarray]]) -> tuple[str, float]:
+    """(section name, depth) of the largest depth in per-section, per-component increments ("", 0)."""
+    best, name = 0.0, ""
+    for sec, comps in increments.items():
         for d in comps:
             if d.size:
-                best = max(best, float(np.max(d)))
-    return best
+                m = float(np.max(d))
+                if m > best:
+                    best, name = m, sec
+    return name, best
+
+
+def max_increment(increments: dict[str, list[np.ndarray]]) -> float:
+    """Largest depth in a set of per-section, per-component depth increments (m)."""
+    return _deepest(increments)[1]
 
 
 def deepest_section(increments: dict[str, list[np.ndarray]]) -> str:
     """Name of the section holding the largest depth of ``increments`` ("" if nothing wears): where
     the wear of an update interval is deepest, i.e. which section sets the interval's length."""
-    best, name = 0.0, ""
-    for sec, comps in increments.items():
-        for d in comps:
-            if d.size and float(np.max(d)) > best:
-                best, name = float(np.max(d)), sec
-    return name
+    return _deepest(increments)[0]
