@@ -12,6 +12,9 @@ seeds, for comparison with the ensemble spread of ``study paper`` (issue 14, ite
 Finished runs in DIR are reused, interrupted ones resumed, so the script can be stopped and rerun.
 ``--set KEY=VALUE`` changes a scenario key in every case (e.g. the update scheme); the run directories
 then carry the values in their names, so cases of different settings can share DIR.
+``--set run.tonnage_Mt=10`` runs the cases to 10 Mt; ``--set dynamics.irregularity=none`` makes every
+passage the same (no draw: the step dependence that remains is the loop's alone); ``--set
+run.max_overshoot=1`` holds every interval to one step.
 The figures of ``wear-loop.md`` are printed by this script, not typed.
 """
 
@@ -22,11 +25,13 @@ import json
 import statistics
 from pathlib import Path
 
+import numpy as np
+
 from turnout_wear.simulation.api import run_scenario
 from turnout_wear.simulation.scenario import default_scenario
 from turnout_wear.simulation.study import PAPER_VALUES, _run_or_reuse, study_cases
 
-#: Traffic of the study's cases (Mt).
+#: Traffic of the study's cases (Mt); ``--set run.tonnage_Mt=T`` runs them to T instead.
 TONNAGE_MT = 30.0
 
 
@@ -87,6 +92,7 @@ def main() -> None:
     if args.only:
         r, st, se = args.only.split(":")
         jobs = [(r, float(st), int(se))]
+    target = float(overrides.get("run.tonnage_Mt", TONNAGE_MT))
     results = {}
     for route, step, seed in jobs:
         d = args.out / f"{route}_step{step:g}{tag}_s{seed}"
@@ -100,24 +106,25 @@ def main() -> None:
         sec = PAPER_VALUES[route]["section"]
         setting = f" ({', '.join(f'{k} = {v}' for k, v in sorted(overrides.items()))})" if overrides else ""
         print(f"\n{route} route, `{sec}`, traction model{setting}: maximum depth on the switch rail (mm)")
-        print("\n| update step (mm) | seed | updates | 5, 10, 15, 20, 25 Mt | 30 Mt |")
+        snaps_at = ", ".join(f"{t:g}" for t in np.arange(5.0, target - 1e-6, 5.0)) or "-"
+        print(f"\n| update step (mm) | seed | updates | {snaps_at} Mt | {target:g} Mt |")
         print("|---:|---:|---:|---|---:|")
         for step in steps:
             for seed in seeds[step]:
                 end, snaps, n, reached = results[(route, step, seed)]
-                full = reached >= TONNAGE_MT - 1e-6
+                full = reached >= target - 1e-6
                 # a run that stopped early has its final state as the last snapshot
                 inner = snaps[1:-1]
                 last = f"{end:.3f}" if full else f"stopped at {reached:.2f} Mt: {end:.3f} there"
                 print(f"| {step:g} | {seed} | {n} | {', '.join(f'{v:.3f}' for v in inner)} | {last} |")
         for step in steps:
-            done = [s for s in seeds[step] if results[(route, step, s)][3] >= TONNAGE_MT - 1e-6]
+            done = [s for s in seeds[step] if results[(route, step, s)][3] >= target - 1e-6]
             ends = [results[(route, step, s)][0] for s in done]
             stopped = [s for s in seeds[step] if s not in done]
             sd = f" ± {statistics.stdev(ends):.3f} (sd)" if len(ends) > 1 else ""
             mean = f"{statistics.fmean(ends):.3f}{sd} mm over seeds {', '.join(map(str, done))}" if ends else "no run"
-            note = f"; seed(s) {', '.join(map(str, stopped))} stopped before {TONNAGE_MT:g} Mt" if stopped else ""
-            print(f"- step {step:g} mm: {mean} (the runs that reached {TONNAGE_MT:g} Mt){note}")
+            note = f"; seed(s) {', '.join(map(str, stopped))} stopped before {target:g} Mt" if stopped else ""
+            print(f"- step {step:g} mm: {mean} (the runs that reached {target:g} Mt){note}")
 
 
 if __name__ == "__main__":

@@ -248,6 +248,7 @@ def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, wor
         max_updates=scenario.si.run.max_updates,
         rate_window=scenario.si.run.rate_window,
         scheme=scenario.si.run.update_scheme,
+        max_overshoot=scenario.si.run.max_overshoot,
         min_interval_Mt=scenario.si.run.min_interval_Mt,
         max_interval_Mt=scenario.si.run.max_interval_Mt,
         checkpoint_dir=out / CHECKPOINT,

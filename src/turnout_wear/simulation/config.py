@@ -86,6 +86,8 @@ class RunConfig:
     update_scheme : str
         "euler" (the wear on the interval's starting profiles) or "heun" (mean with the wear on the
         predicted profiles).
+    max_overshoot : float
+        The most one interval may change any section's profile, in update steps.
     min_interval_Mt, max_interval_Mt : float
         Floor and cap on the traffic between two updates (Mt).
     snapshot_every_Mt : float
@@ -100,6 +102,7 @@ class RunConfig:
     update_step_m: float
     rate_window: int
     update_scheme: str
+    max_overshoot: float
     min_interval_Mt: float
     max_interval_Mt: float
     snapshot_every_Mt: float
@@ -294,7 +297,8 @@ def scenario_si(values: Mapping[str, Mapping[str, Any]], design_speed_kmh: Mappi
         run=RunConfig(
             tonnage_Mt=float(r["tonnage_Mt"]), train_mass_kg=float(r["train_mass_t"]) * 1e3,
             unit_passes_per_train=float(r["unit_passes_per_train"]), update_step_m=float(r["update_step_mm"]) * 1e-3,
-            rate_window=int(r["rate_window"]), update_scheme=str(r["update_scheme"]), min_interval_Mt=float(r["min_interval_Mt"]),
+            rate_window=int(r["rate_window"]), update_scheme=str(r["update_scheme"]),
+            max_overshoot=float(r["max_overshoot"]), min_interval_Mt=float(r["min_interval_Mt"]),
             max_interval_Mt=float(r["max_interval_Mt"]), snapshot_every_Mt=float(r["snapshot_every_Mt"]),
             max_updates=int(r["max_updates"]),
         ),

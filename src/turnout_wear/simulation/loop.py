@@ -34,7 +34,8 @@ from turnout_wear.simulation.state import SectionState, deepest_section, max_inc
 
 #: Tolerance on tonnage comparisons (Mt).
 _EPS_MT = 1e-9
-#: With a rate window, the most one interval may change a profile, in update steps.
+#: With a rate window, the most one interval may change a profile, in update steps (the default of
+#: ``run_loop(max_overshoot=)`` and of the scenario key ``run.max_overshoot``).
 OVERSHOOT = 2.0
 
 
@@ -147,6 +148,7 @@ def run_loop(
     max_interval_Mt: float = float("inf"),
     fingerprint: dict | None = None,
     scheme: str = "euler",
+    max_overshoot: float = OVERSHOOT,
 ) -> LoopResult:
     """Run the wear loop to ``tonnage_Mt``.
 
@@ -185,25 +187,34 @@ def run_loop(
         window's mean rate, the interval no longer depends on the current draw (only through its
         1/``rate_window`` share of the mean), so the applied wear is unbiased, and it is the current
         profiles' wear (no lag). A draw above the mean changes the profiles by more than the step; it
-        is held to :data:`OVERSHOOT` steps. 1 reproduces the unaveraged loop exactly.
+        is held to ``max_overshoot`` steps. 1 reproduces the unaveraged loop exactly.
     scheme : {"euler", "heun"}
         How the wear of an interval is integrated. ``"euler"``: the current call's per-passage depth
         over the whole interval (first order in the step). ``"heun"`` (explicit trapezoidal rule, a
         predictor-corrector): the interval is sized as for Euler, the profiles it predicts are formed,
         a second call gives the wear on them, and the mean of both calls' depths is applied (held again
-        to :data:`OVERSHOOT` steps): second order in the step for a smooth wear law, and two draws of a
+        to ``max_overshoot`` steps): second order in the step for a smooth wear law, and two draws of a
         varied passage ensemble per interval instead of one. Its calls are numbered ``2 k`` (predictor)
         and ``2 k + 1`` (corrector) for update ``k``, so a resumed run repeats an uninterrupted one.
     min_interval_Mt, max_interval_Mt : float
         Floor and cap on the traffic of one interval (Mt): the floor bounds the number of updates
         when one draw wears fast, the cap keeps the wear rate sampled on slowly wearing profiles. With
         the floor, the step may be exceeded in that interval (recorded in the history).
+    max_overshoot : float
+        The most one interval may change any section's profile, in update steps (>= 1; default
+        :data:`OVERSHOOT`). 1 is the strict criterion: no section changes by more than the step in one
+        interval, also when its wear rate jumps because the contact has moved onto it (the diverging
+        route's curved switch rail, ``docs/decisions/wear-loop.md``); the interval of a draw above the
+        window's mean is then cut to the step, which with varied passages biases the rate low by the
+        share of such draws. Larger values trade that bias for profile changes of up to this many steps.
     """
     if scheme not in ("euler", "heun"):
         raise ValueError(f"scheme must be 'euler' or 'heun', got {scheme!r}")
     calls_per_update = 2 if scheme == "heun" else 1
     if rate_window < 1:
         raise ValueError(f"rate_window must be >= 1, got {rate_window}")
+    if not max_overshoot >= 1.0 or not np.isfinite(max_overshoot):
+        raise ValueError(f"max_overshoot must be a finite number >= 1, got {max_overshoot!r}")
     if not (0.0 <= min_interval_Mt <= max_interval_Mt):
         raise ValueError(f"need 0 <= min_interval_Mt <= max_interval_Mt, got {min_interval_Mt}, {max_interval_Mt}")
     mt_per_passage = train_mass_t * 1e-6
@@ -242,8 +253,8 @@ def run_loop(
             n_total = (tonnage_Mt - tonnage) / mt_per_passage
         else:
             # the interval follows the mean rate of the window; a draw far above it is held to
-            # OVERSHOOT steps (the interval is then shorter, as without a window)
-            n_total = min(update_step / dmax_rate, OVERSHOOT * update_step / dmax)
+            # max_overshoot steps (the interval is then shorter, as without a window)
+            n_total = min(update_step / dmax_rate, max_overshoot * update_step / dmax)
             n_total = min(max(n_total, min_interval_Mt / mt_per_passage), max_interval_Mt / mt_per_passage)
         applied = pw.depth
         if scheme == "heun" and dmax > 0.0:
@@ -262,11 +273,11 @@ def run_loop(
             recent = (recent + [pw2.depth])[-rate_window:]
             applied = mean_rate([pw.depth, pw2.depth])
             dmax = max_increment(applied)  # > 0: at least half the predictor's
-            # the mean may exceed the predictor's draw: the interval is held to OVERSHOOT steps again
+            # the mean may exceed the predictor's draw: the interval is held to max_overshoot steps again
             # (the floor still wins, as for Euler); the corrector then lies beyond the shortened
             # interval's end, a local error of order step x shortening, rare (a corrector draw far
             # above the predictor's)
-            n_total = min(n_total, max(OVERSHOOT * update_step / dmax, min_interval_Mt / mt_per_passage))
+            n_total = min(n_total, max(max_overshoot * update_step / dmax, min_interval_Mt / mt_per_passage))
         remaining = n_total
         while remaining > 1e-12 * n_total and tonnage < tonnage_Mt - _EPS_MT:
             nxt = _next_snapshot(tonnage, snapshot_every_Mt)

@@ -76,6 +76,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
                              "the step); 'heun' also simulates passages on the profiles the interval predicts and "
                              "applies the mean of both (two engine calls, second order, and two draws of the "
                              "passage ensemble per interval)", kind=str, choices=("euler", "heun")),
+        "max_overshoot": Key(2.0, "update control: the most one interval may change any section's profile, in "
+                             "update steps (1 to 10). 1 is strict: no section changes by more than the step "
+                             "in one interval, also where the contact moves onto it and its wear jumps; larger "
+                             "values let a draw above the rate window's mean wear on (less bias with varied "
+                             "passages, larger changes where the wear bursts)", minimum=1.0, maximum=10.0),
         "min_interval_Mt": Key(0.0, "floor on the traffic between two profile updates, Mt (0: none)", minimum=0.0),
         "max_interval_Mt": Key(5.0, "cap on the traffic between two profile updates, Mt", minimum=0.0,
                                exclusive_min=True),

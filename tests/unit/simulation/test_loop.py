@@ -207,6 +207,66 @@ def test_no_interval_wears_more_than_the_overshoot_and_the_cap_holds():
         assert rec.passages * rec.max_depth_per_passage_m <= OVERSHOOT * 5e-5 * (1 + 1e-9)
 
 
+@pytest.mark.parametrize("overshoot", [1.0, 2.0, 3.5])
+def test_no_interval_wears_more_than_max_overshoot_steps(overshoot):
+    """``max_overshoot`` bounds every interval's largest profile change, and it binds: with draws of
+    1.5 times the mean and a window of three, intervals of more than one step occur only where it allows them."""
+    res = run(NoisyEngine(), 5e-5, rate_window=3, max_overshoot=overshoot)
+    applied = [rec.passages * rec.max_depth_per_passage_m for rec in res.history]
+    assert max(applied) <= overshoot * 5e-5 * (1 + 1e-9)
+    assert (max(applied) > 1.05 * 5e-5) == (overshoot > 1.0)
+
+
+class SwitchingContactEngine(SaturatingEngine):
+    """A contact that moves to whichever section stands higher: constant wear ``r0 * shape`` on the
+    section with the smaller peak depth ("a" on a tie), none on the other. Exactly (the continuous limit,
+    Filippov's sliding solution) both sections then wear at ``r0 / 2`` each once level, so from new
+    rails the depth after ``n`` passages is ``r0 n / 2`` on both."""
+
+    def wear_per_passage(self, secs, update_index=0):
+        d = {s.name: s.components[0].depth.max() for s in secs}
+        hit = min(d, key=lambda k: (d[k], k))
+        out = {}
+        for sec in secs:
+            c = sec.components[0]
+            shape = np.clip(1 - (c.base.y / 0.01) ** 2, 0, None)
+            out[sec.name] = [(self.r0 if sec.name == hit else 0.0) * shape]
+        return PassageWear(out, {"wear": 0.0})
+
+
+def test_a_switching_contact_is_followed_to_within_max_overshoot_steps():
+    """The diverging route's difficulty in closed form: the wear jumps from section to section as the
+    contact moves. The interval starts with the contact on the lower section and changes it by at
+    most ``max_overshoot`` steps, and the two depths always sum to the exact ``r0 n``, so the largest
+    depth stays within half that many steps above the exact ``r0 n / 2`` (sampled along the whole run by
+    snapshots every 0.05 Mt). Sized by a window's mean rate (half the rate of the section in contact),
+    the default lets an interval wear it by more than one step; the strict criterion (1) follows the
+    contact more closely, and halving the step halves the error."""
+    err = {}
+    for step in (5e-5, 2.5e-5):
+        for overshoot in (1.0, 2.0):
+            eng = SwitchingContactEngine()
+            res = run_loop(eng, sections(), tonnage_Mt=30.0, train_mass_t=850.0, update_step=step,
+                           snapshot_every_Mt=0.05, max_updates=10_000, rate_window=4, max_overshoot=overshoot)
+            assert res.tonnage_Mt == pytest.approx(30.0)
+            excess = []
+            for k, t in enumerate(res.snapshot_tonnage):
+                depths = [res.snapshot_depth[name][k][0].max() for name in ("a", "b")]
+                exact = eng.r0 * (t / 850e-6) / 2
+                assert sum(depths) == pytest.approx(2 * exact, rel=1e-9, abs=1e-15)
+                excess.append(max(depths) - exact)
+            err[step, overshoot] = max(excess)
+            assert err[step, overshoot] <= overshoot * step / 2 * (1 + 1e-9)
+    assert err[5e-5, 2.0] > 0.6 * 5e-5 and err[5e-5, 1.0] < 0.75 * err[5e-5, 2.0]
+    assert err[2.5e-5, 1.0] == pytest.approx(err[5e-5, 1.0] / 2, rel=0.05)
+
+
+def test_max_overshoot_below_one_step_is_refused():
+    for bad in (0.5, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="max_overshoot"):
+            run(SaturatingEngine(), 5e-5, max_overshoot=bad)
+
+
 def test_resume_with_a_rate_window_repeats_the_uninterrupted_run(tmp_path):
     full = run(NoisyEngine(), 5e-5, tonnage=5.0, rate_window=3)
     d = tmp_path / "ck"

@@ -219,3 +219,12 @@ def test_heun_update_scheme_doubles_the_estimated_passages_and_unknown_schemes_a
     assert h.updates == e.updates and h.passages == 2 * e.passages and h.steps == pytest.approx(2 * e.steps)
     with pytest.raises(ScenarioError, match="update_scheme"):
         euler.with_overrides({"run.update_scheme": "rk4"})
+
+
+def test_max_overshoot_reaches_the_loop_settings_and_is_bounded():
+    sc = default_scenario().with_overrides({"run.max_overshoot": 1.0})
+    assert sc.si.run.max_overshoot == 1.0
+    assert default_scenario().si.run.max_overshoot == 2.0
+    for bad in (0.5, 11.0):
+        with pytest.raises(ScenarioError, match="run.max_overshoot"):
+            default_scenario().with_overrides({"run.max_overshoot": bad})
