@@ -249,6 +249,7 @@ def _run_locked(scenario, out: Path, resume: bool, progress, engine_factory, wor
         rate_window=scenario.si.run.rate_window,
         scheme=scenario.si.run.update_scheme,
         max_overshoot=scenario.si.run.max_overshoot,
+        update_control=scenario.si.run.update_control,
         min_interval_Mt=scenario.si.run.min_interval_Mt,
         max_interval_Mt=scenario.si.run.max_interval_Mt,
         checkpoint_dir=out / CHECKPOINT,

@@ -88,6 +88,9 @@ class RunConfig:
         predicted profiles).
     max_overshoot : float
         The most one interval may change any section's profile, in update steps.
+    update_control : str
+        "cut" (a draw above the bound ends its interval) or "substep" (it runs its interval in
+        sub-steps with the same passages).
     min_interval_Mt, max_interval_Mt : float
         Floor and cap on the traffic between two updates (Mt).
     snapshot_every_Mt : float
@@ -103,6 +106,7 @@ class RunConfig:
     rate_window: int
     update_scheme: str
     max_overshoot: float
+    update_control: str
     min_interval_Mt: float
     max_interval_Mt: float
     snapshot_every_Mt: float
@@ -298,7 +302,8 @@ def scenario_si(values: Mapping[str, Mapping[str, Any]], design_speed_kmh: Mappi
             tonnage_Mt=float(r["tonnage_Mt"]), train_mass_kg=float(r["train_mass_t"]) * 1e3,
             unit_passes_per_train=float(r["unit_passes_per_train"]), update_step_m=float(r["update_step_mm"]) * 1e-3,
             rate_window=int(r["rate_window"]), update_scheme=str(r["update_scheme"]),
-            max_overshoot=float(r["max_overshoot"]), min_interval_Mt=float(r["min_interval_Mt"]),
+            max_overshoot=float(r["max_overshoot"]), update_control=str(r["update_control"]),
+            min_interval_Mt=float(r["min_interval_Mt"]),
             max_interval_Mt=float(r["max_interval_Mt"]), snapshot_every_Mt=float(r["snapshot_every_Mt"]),
             max_updates=int(r["max_updates"]),
         ),

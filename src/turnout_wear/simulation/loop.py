@@ -84,6 +84,12 @@ class UpdateRecord:
     #: The section whose depth per passage is the largest (it sets the interval); "" if none wears
     #: (and in checkpoints written before it was recorded).
     max_section: str = ""
+    #: The engine call's ``update_index`` (the draw of the passage ensemble; -1 in checkpoints written
+    #: before it was recorded).
+    draw: int = -1
+    #: Passages of the draw's interval still to run after this update (``update_control = "substep"``;
+    #: 0 otherwise): the next update simulates the same draw again on the updated profiles.
+    plan_left: float = 0.0
 
 
 @dataclass
@@ -149,6 +155,7 @@ def run_loop(
     fingerprint: dict | None = None,
     scheme: str = "euler",
     max_overshoot: float = OVERSHOOT,
+    update_control: str = "cut",
 ) -> LoopResult:
     """Run the wear loop to ``tonnage_Mt``.
 
@@ -207,10 +214,25 @@ def run_loop(
         route's curved switch rail, ``docs/decisions/wear-loop.md``); the interval of a draw above the
         window's mean is then cut to the step, which with varied passages biases the rate low by the
         share of such draws. Larger values trade that bias for profile changes of up to this many steps.
+    update_control : {"cut", "substep"}
+        What happens to a draw whose interval would change a section by more than ``max_overshoot``
+        steps. ``"cut"``: the interval ends there and the next update draws new passages (the interval
+        then depends on the draw: the bias above). ``"substep"`` (Euler only): the interval stays as the
+        window's mean rate sized it (the floor and cap apply to it), and is run in sub-steps of at most
+        ``max_overshoot`` steps, each an update whose engine call simulates **the same draw** (same
+        ``update_index``, so the same passages) on the updated profiles: no interval depends on its own
+        draw (unbiased as with no cut) and no update changes a section by more than the bound (a contact
+        that moves within the interval is followed). Costs an engine call per extra sub-step, only for
+        draws above the mean. Its draws are numbered 0, 1, 2, ... (the history's ``draw``).
     """
     if scheme not in ("euler", "heun"):
         raise ValueError(f"scheme must be 'euler' or 'heun', got {scheme!r}")
     calls_per_update = 2 if scheme == "heun" else 1
+    if update_control not in ("cut", "substep"):
+        raise ValueError(f"update_control must be 'cut' or 'substep', got {update_control!r}")
+    substep = update_control == "substep"
+    if substep and scheme != "euler":
+        raise ValueError("update_control = 'substep' works with the Euler scheme only")
     if rate_window < 1:
         raise ValueError(f"rate_window must be >= 1, got {rate_window}")
     if not max_overshoot >= 1.0 or not np.isfinite(max_overshoot):
@@ -235,8 +257,16 @@ def run_loop(
             reason = f"stopped at max_updates = {max_updates}"
             break
         t0 = time.perf_counter()
+        # with sub-steps, an interval left unfinished by the last update is run on with the same draw
+        continuing = substep and bool(history) and history[-1].plan_left > 0.0
+        if continuing:
+            draw = history[-1].draw
+        elif substep:
+            draw = history[-1].draw + 1 if history else 0
+        else:
+            draw = calls_per_update * len(history)
         try:
-            pw = engine.wear_per_passage(sections, update_index=calls_per_update * len(history))
+            pw = engine.wear_per_passage(sections, update_index=draw)
         except (ContactLossError, ConvergenceError) as exc:
             # the worn geometry no longer carries the train (flange climb, contact lost) or cannot be
             # solved: that is a result (grind before this tonnage), so the run ends with what it has
@@ -244,13 +274,29 @@ def run_loop(
             break
         for k, v in pw.timings.items():
             stage_time[k] = stage_time.get(k, 0.0) + v
-        recent = (recent + [pw.depth])[-rate_window:]
+        # a continued draw replaces its own entry: the window holds each draw once, on the latest profiles
+        recent = (recent[:-1] if continuing else recent) + [pw.depth]
+        recent = recent[-rate_window:]
         dmax = max_increment(pw.depth)
         dmax_rate = max_increment(mean_rate(recent))
         start = tonnage
-        if dmax <= 0.0:
+        plan_left = 0.0
+        if continuing and dmax <= 0.0:
+            # this draw no longer wears the updated profiles: the rest of its interval wears nothing
+            n_total = history[-1].plan_left
+        elif dmax <= 0.0:
             # nothing wears with these profiles, so nothing ever will: jump to the end
             n_total = (tonnage_Mt - tonnage) / mt_per_passage
+        elif substep:
+            # the draw's interval is sized once, by the window's mean rate (not by the draw itself);
+            # each sub-step changes no section by more than max_overshoot steps
+            if continuing:
+                plan = history[-1].plan_left
+            else:
+                plan = min(max(update_step / dmax_rate, min_interval_Mt / mt_per_passage),
+                           max_interval_Mt / mt_per_passage)
+            n_total = min(plan, max_overshoot * update_step / dmax)
+            plan_left = plan - n_total if plan - n_total > 1e-9 * plan else 0.0
         else:
             # the interval follows the mean rate of the window; a draw far above it is held to
             # max_overshoot steps (the interval is then shorter, as without a window)
@@ -291,16 +337,20 @@ def run_loop(
                 for k, v in _snapshot(sections).items():
                     snap_d[k].append(v)
         stage_time["update"] = stage_time.get("update", 0.0) + (time.perf_counter() - t0) - sum(pw.timings.values())
+        if tonnage >= tonnage_Mt - _EPS_MT:
+            plan_left = 0.0
         history.append(
             UpdateRecord(len(history), start, tonnage, n_total - max(remaining, 0.0), dmax, dict(pw.timings),
-                         deepest_section(applied))
+                         deepest_section(applied), draw, plan_left)
         )
         if checkpoint_dir is not None:
+            # a draw still running keeps its own entry in the window (the next update replaces it)
+            keep = rate_window if plan_left > 0.0 else rate_window - 1
             save_checkpoint(checkpoint_dir, sections, tonnage, history, snap_t, snap_d, stage_time,
-                            recent[-(rate_window - 1):] if rate_window > 1 else [], fingerprint)
+                            recent[-keep:] if keep > 0 else [], fingerprint)
         if on_update is not None:
             on_update(tonnage, len(history))
-        if dmax <= 0.0:
+        if dmax <= 0.0 and not continuing:
             reason = "no wear: no wheel slipped on any section"
             break
     if tonnage > snap_t[-1] + _EPS_MT:

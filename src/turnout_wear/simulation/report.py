@@ -42,7 +42,7 @@ PAPER_SPEED_KMH = {"straight": 350.0, "diverging": 80.0}
 #: Scenario keys that set numerics, bookkeeping or the case, not the physical conditions; a run that
 #: differs from the paper's (default) scenario only in them still runs under the paper's conditions.
 CONDITION_EXEMPT_KEYS = {
-    "run.tonnage_Mt", "run.update_step_mm", "run.rate_window", "run.update_scheme", "run.max_overshoot", "run.min_interval_Mt", "run.max_interval_Mt",
+    "run.tonnage_Mt", "run.update_step_mm", "run.rate_window", "run.update_scheme", "run.max_overshoot", "run.update_control", "run.min_interval_Mt", "run.max_interval_Mt",
     "run.snapshot_every_Mt", "run.max_updates", "turnout.route", "turnout.report_sections",
     "turnout.section_spacing_mm", "vehicle.model", "vehicle.speed_kmh", "dynamics.seed",
     "dynamics.realisations", "dynamics.time_step_s",

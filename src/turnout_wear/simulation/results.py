@@ -9,7 +9,7 @@ The NetCDF layout (read back by :mod:`turnout_wear.validation`):
   depth along the inward normal at those points; ``y_worn_mm, z_worn_mm (section, tonnage_Mt, point)``;
 * ``max_depth_mm (section, tonnage_Mt)``, ``x_m (section)``, ``side (section)``, ``reported (section)``;
 * per update: ``update_tonnage_start_Mt``, ``update_tonnage_end_Mt``, ``update_passages``,
-  ``update_max_depth_per_passage_mm``, ``update_max_section``;
+  ``update_max_depth_per_passage_mm``, ``update_max_section``, ``update_draw``;
 * attributes: ``route``, ``model``, models used and their references, the scenario TOML.
 """
 
@@ -126,6 +126,7 @@ def to_dataset(result: LoopResult, primary: dict[str, int], reported: list[str],
             "update_passages": (("update",), np.array([h.passages for h in hist])),
             "update_max_depth_per_passage_mm": (("update",), np.array([h.max_depth_per_passage_m * 1e3 for h in hist])),
             "update_max_section": (("update",), np.array([h.max_section for h in hist], dtype=str)),
+            "update_draw": (("update",), np.array([h.draw for h in hist], dtype=np.int64)),
         },
         coords={
             "section": np.array([e.label for e in ents]),
@@ -159,6 +160,9 @@ CF_ATTRS = {
     "update_max_depth_per_passage_mm": ("largest wear depth of one passage on any section in the interval", "mm"),
     "update_max_section": ("section with the largest wear depth of one passage in the interval (it sets the "
                            "interval's traffic)", "1"),
+    "update_draw": ("draw of the passage ensemble simulated in the update (its irregularity realisations' "
+                    "seed index; repeated by the sub-steps of one draw with run.update_control = substep; -1 "
+                    "if not recorded)", "1"),
     "section": ("results entry: section name, or section/component for its other rail components", "1"),
     "tonnage_Mt": ("traffic at the snapshot (million tonnes)", "Mt"),
     "update": ("index of the profile update", "1"),

@@ -81,6 +81,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
                              "in one interval, also where the contact moves onto it and its wear jumps; larger "
                              "values let a draw above the rate window's mean wear on (less bias with varied "
                              "passages, larger changes where the wear bursts)", minimum=1.0, maximum=10.0),
+        "update_control": Key("cut", "what a draw of passages that would change a section by more than "
+                              "run.max_overshoot steps does: 'cut' ends its interval there (the next update "
+                              "draws new passages; with varied passages this biases the wear rate low); "
+                              "'substep' keeps the interval the rate window sized and runs it in sub-steps "
+                              "of at most run.max_overshoot steps, each simulating the same passages again "
+                              "on the updated profiles (unbiased and strict; an engine call per extra "
+                              "sub-step; Euler only)", kind=str, choices=("cut", "substep")),
         "min_interval_Mt": Key(0.0, "floor on the traffic between two profile updates, Mt (0: none)", minimum=0.0),
         "max_interval_Mt": Key(5.0, "cap on the traffic between two profile updates, Mt", minimum=0.0,
                                exclusive_min=True),
@@ -587,6 +594,9 @@ def _check_model_combination(values: dict, path: str | None) -> None:
     so a wear model would report zero wear as if it were a prediction.
     """
     _check_irregularity(values, path)
+    if values["run"]["update_control"] == "substep" and values["run"]["update_scheme"] != "euler":
+        raise ScenarioError("run.update_control", "'substep' works with run.update_scheme = 'euler' only "
+                            f"(got {values['run']['update_scheme']!r})", path)
     if values["contact"]["tangential"] == "none" and values["wear"]["model"] != "none":
         raise ScenarioError(
             "contact.tangential",

@@ -267,6 +267,79 @@ def test_max_overshoot_below_one_step_is_refused():
             run(SaturatingEngine(), 5e-5, max_overshoot=bad)
 
 
+# ------------------------------------------------------------------ sub-steps with the same draw
+def test_substeps_are_strict_and_converge_to_the_mean_law_where_cutting_is_biased():
+    """Draws alternating 1.5 / 0.5 (mean 1), window 4, one step at most per update. Cutting the
+    interval of a fast draw to one step makes the interval depend on the draw: the loop wears slower
+    than the mean law, and more so as the step shrinks (-5 % at 0.0125 mm: the harmonic-mean bias,
+    partly, which outgrows Euler's positive first-order error on this law); running the interval in
+    sub-steps with the same draw converges to the closed form at the mean rate (within 1.5 % at
+    0.0125 mm, the noiseless loop's 1.1 %, and closer than at 0.05 mm), and no update changes a section
+    by more than one step."""
+    n = 30e6 / 850
+    exact = SaturatingEngine().exact(n)
+    err = {}
+    for control in ("cut", "substep"):
+        for step in (5e-5, 1.25e-5):
+            res = run(NoisyEngine(), step, rate_window=4, max_overshoot=1.0, update_control=control)
+            for rec in res.history:
+                assert rec.passages * rec.max_depth_per_passage_m <= step * (1 + 1e-9)
+            err[control, step] = (res.sections[0].max_depth - exact) / exact
+    assert abs(err["substep", 1.25e-5]) < 0.015 and abs(err["substep", 1.25e-5]) < abs(err["substep", 5e-5])
+    assert err["cut", 1.25e-5] < -0.03 and err["cut", 1.25e-5] < err["cut", 5e-5]
+
+
+def test_substeps_simulate_the_same_draw_again_and_number_the_draws():
+    class Recording(NoisyEngine):
+        def __init__(self):
+            super().__init__()
+            self.indices = []
+
+        def wear_per_passage(self, secs, update_index=0):
+            self.indices.append(update_index)
+            return super().wear_per_passage(secs, update_index)
+
+    eng = Recording()
+    res = run(eng, 5e-5, tonnage=10.0, rate_window=4, max_overshoot=1.0, update_control="substep")
+    assert eng.indices == [rec.draw for rec in res.history]
+    distinct = list(dict.fromkeys(eng.indices))
+    assert distinct == list(range(len(distinct))) and len(eng.indices) > len(distinct)
+    # a draw is continued exactly while its interval is unfinished
+    for a, b in zip(res.history, res.history[1:]):
+        assert (b.draw == a.draw) == (a.plan_left > 0.0)
+
+
+def test_substep_follows_a_switching_contact_as_strictly_as_cutting():
+    eng = SwitchingContactEngine()
+    res = run_loop(eng, sections(), tonnage_Mt=30.0, train_mass_t=850.0, update_step=5e-5,
+                   snapshot_every_Mt=0.05, max_updates=10_000, rate_window=4, max_overshoot=1.0,
+                   update_control="substep")
+    for k, t in enumerate(res.snapshot_tonnage):
+        depths = [res.snapshot_depth[name][k][0].max() for name in ("a", "b")]
+        assert max(depths) - eng.r0 * (t / 850e-6) / 2 <= 5e-5 / 2 * (1 + 1e-9)
+
+
+def test_resume_in_the_middle_of_a_draw_repeats_the_uninterrupted_run(tmp_path):
+    kw = dict(rate_window=4, max_overshoot=1.0, update_control="substep")
+    full = run(NoisyEngine(), 1.25e-5, tonnage=5.0, **kw)
+    stop = next(i for i, rec in enumerate(full.history) if rec.plan_left > 0.0) + 1
+    d = tmp_path / "ck"
+    first = run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=1.25e-5,
+                     snapshot_every_Mt=5.0, max_updates=stop, checkpoint_dir=d, **kw)
+    assert first.history[-1].plan_left > 0.0
+    res = run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=1.25e-5,
+                   snapshot_every_Mt=5.0, max_updates=10_000, checkpoint_dir=d, resume=True, **kw)
+    assert np.array_equal(res.sections[0].components[0].depth, full.sections[0].components[0].depth)
+    assert [r.draw for r in res.history] == [r.draw for r in full.history]
+
+
+def test_unknown_update_control_and_substeps_with_heun_are_refused():
+    with pytest.raises(ValueError, match="update_control"):
+        run(SaturatingEngine(), 5e-5, update_control="split")
+    with pytest.raises(ValueError, match="Euler"):
+        run(SaturatingEngine(), 5e-5, update_control="substep", scheme="heun")
+
+
 def test_resume_with_a_rate_window_repeats_the_uninterrupted_run(tmp_path):
     full = run(NoisyEngine(), 5e-5, tonnage=5.0, rate_window=3)
     d = tmp_path / "ck"

@@ -228,3 +228,12 @@ def test_max_overshoot_reaches_the_loop_settings_and_is_bounded():
     for bad in (0.5, 11.0):
         with pytest.raises(ScenarioError, match="run.max_overshoot"):
             default_scenario().with_overrides({"run.max_overshoot": bad})
+
+
+def test_update_control_substep_reaches_the_loop_and_needs_euler():
+    sc = default_scenario().with_overrides({"run.update_control": "substep"})
+    assert sc.si.run.update_control == "substep" and default_scenario().si.run.update_control == "cut"
+    with pytest.raises(ScenarioError, match="run.update_control"):
+        default_scenario().with_overrides({"run.update_control": "substep", "run.update_scheme": "heun"})
+    with pytest.raises(ScenarioError, match="run.update_control"):
+        default_scenario().with_overrides({"run.update_control": "split"})
