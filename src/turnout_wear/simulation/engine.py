@@ -158,10 +158,11 @@ class WearEngine:
     def wear_per_passage(self, sections: list[SectionState], update_index: int = 0) -> PassageWear:
         """Smoothed wear depth of one train passage on every section (m per passage).
 
-        ``update_index`` numbers the engine calls (the wear loop's ``len(history)``, or ``2 len(history)``
-        and ``2 len(history) + 1`` with Heun's scheme); the passage model derives the seeds of its
-        irregularity realisations from it,
-        so a run is reproducible and a resumed run repeats an uninterrupted one.
+        ``update_index`` numbers the draws of the passages (the wear loop's ``len(history)``, or
+        ``2 len(history)`` and ``2 len(history) + 1`` with Heun's scheme, or the draw's number, repeated
+        by its sub-steps, with ``run.update_control = "substep"``); the passage model derives the seeds
+        of its irregularity realisations from it, so a run is reproducible and a resumed run repeats an
+        uninterrupted one.
         """
 
         timings = {"dynamics": 0.0, "contact": 0.0, "wear": 0.0, "smoothing": 0.0}

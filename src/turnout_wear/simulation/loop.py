@@ -61,9 +61,10 @@ class PassageWear:
 class PassageEngine(Protocol):
     """Computes the wear of one passage on the current profiles of all sections.
 
-    ``update_index`` numbers the engine calls: the number of profile updates before the call
+    ``update_index`` numbers the draws of the passages: the number of profile updates before the call
     (``len(history)``, also after a resume) with the Euler scheme, ``2 len(history)`` for Heun's
-    predictor and ``2 len(history) + 1`` for its corrector. An engine that varies its passages (track
+    predictor and ``2 len(history) + 1`` for its corrector; with ``update_control = "substep"`` the
+    draw's number, repeated by its sub-steps (the same passages on the updated profiles). An engine that varies its passages (track
     irregularity realisations) derives its seeds from it, so that a resumed run repeats an
     uninterrupted one.
     """
@@ -84,8 +85,8 @@ class UpdateRecord:
     #: The section whose depth per passage is the largest (it sets the interval); "" if none wears
     #: (and in checkpoints written before it was recorded).
     max_section: str = ""
-    #: The engine call's ``update_index`` (the draw of the passage ensemble; -1 in checkpoints written
-    #: before it was recorded).
+    #: The engine call's ``update_index`` (the draw of the passage ensemble; Heun's predictor's, the
+    #: corrector's is one more; -1 in checkpoints written before it was recorded).
     draw: int = -1
     #: Passages of the draw's interval still to run after this update (``update_control = "substep"``;
     #: 0 otherwise): the next update simulates the same draw again on the updated profiles.
@@ -220,10 +221,13 @@ def run_loop(
         then depends on the draw: the bias above). ``"substep"`` (Euler only): the interval stays as the
         window's mean rate sized it (the floor and cap apply to it), and is run in sub-steps of at most
         ``max_overshoot`` steps, each an update whose engine call simulates **the same draw** (same
-        ``update_index``, so the same passages) on the updated profiles: no interval depends on its own
-        draw (unbiased as with no cut) and no update changes a section by more than the bound (a contact
-        that moves within the interval is followed). Costs an engine call per extra sub-step, only for
-        draws above the mean. Its draws are numbered 0, 1, 2, ... (the history's ``draw``).
+        ``update_index``, so the same passages) on the updated profiles. The interval is sized by the
+        mean rate of the ``rate_window`` draws *before* it (the first draw by its own), so no interval
+        depends on its own draw (unbiased), and no update changes a section by more than the bound (a
+        contact that moves within the interval is followed); the floor applies to the interval and to
+        each sub-step, the cap to the interval. Costs an engine call per extra sub-step, only for draws
+        above the mean; ``max_updates`` counts the sub-steps. Its draws are numbered 0, 1, 2, ... (the
+        history's ``draw``).
     """
     if scheme not in ("euler", "heun"):
         raise ValueError(f"scheme must be 'euler' or 'heun', got {scheme!r}")
@@ -262,7 +266,8 @@ def run_loop(
         if continuing:
             draw = history[-1].draw
         elif substep:
-            draw = history[-1].draw + 1 if history else 0
+            # (a history written before draws were recorded numbers them by its updates)
+            draw = (history[-1].draw + 1 if history[-1].draw >= 0 else len(history)) if history else 0
         else:
             draw = calls_per_update * len(history)
         try:
@@ -274,9 +279,11 @@ def run_loop(
             break
         for k, v in pw.timings.items():
             stage_time[k] = stage_time.get(k, 0.0) + v
-        # a continued draw replaces its own entry: the window holds each draw once, on the latest profiles
-        recent = (recent[:-1] if continuing else recent) + [pw.depth]
-        recent = recent[-rate_window:]
+        # with sub-steps the draws before this one size its interval (the interval must not depend on
+        # its own draw); a continued draw replaces its own entry, so the window holds each draw once,
+        # on the latest profiles
+        prior = (recent[:-1] if continuing else recent) if substep else recent
+        recent = (prior + [pw.depth])[-rate_window:]
         dmax = max_increment(pw.depth)
         dmax_rate = max_increment(mean_rate(recent))
         start = tonnage
@@ -288,14 +295,16 @@ def run_loop(
             # nothing wears with these profiles, so nothing ever will: jump to the end
             n_total = (tonnage_Mt - tonnage) / mt_per_passage
         elif substep:
-            # the draw's interval is sized once, by the window's mean rate (not by the draw itself);
-            # each sub-step changes no section by more than max_overshoot steps
+            # the draw's interval is sized once, by the mean rate of the rate_window draws before it
+            # (the first draw, or one after draws that wore nothing, by its own); each sub-step changes
+            # no section by more than max_overshoot steps unless the floor says otherwise
             if continuing:
                 plan = history[-1].plan_left
             else:
-                plan = min(max(update_step / dmax_rate, min_interval_Mt / mt_per_passage),
+                rate = max_increment(mean_rate(prior)) if prior else 0.0
+                plan = min(max(update_step / (rate if rate > 0.0 else dmax), min_interval_Mt / mt_per_passage),
                            max_interval_Mt / mt_per_passage)
-            n_total = min(plan, max_overshoot * update_step / dmax)
+            n_total = min(plan, max(max_overshoot * update_step / dmax, min_interval_Mt / mt_per_passage))
             plan_left = plan - n_total if plan - n_total > 1e-9 * plan else 0.0
         else:
             # the interval follows the mean rate of the window; a draw far above it is held to
@@ -344,8 +353,9 @@ def run_loop(
                          deepest_section(applied), draw, plan_left)
         )
         if checkpoint_dir is not None:
-            # a draw still running keeps its own entry in the window (the next update replaces it)
-            keep = rate_window if plan_left > 0.0 else rate_window - 1
+            # the next call needs the window's last rate_window - 1 draws, with sub-steps all of them
+            # (the next draw's interval is sized by the draws before it; a running one replaces its own)
+            keep = rate_window if substep else rate_window - 1
             save_checkpoint(checkpoint_dir, sections, tonnage, history, snap_t, snap_d, stage_time,
                             recent[-keep:] if keep > 0 else [], fingerprint)
         if on_update is not None:
@@ -408,7 +418,8 @@ def save_checkpoint(directory, sections, tonnage, history, snap_t, snap_d, stage
     the new one, never a mix. Older array files are removed after the commit.
 
     ``recent`` holds the per-passage depths of the engine calls the next interval's rate window still
-    needs (``rate_window - 1`` of them), so a resumed run averages the same calls.
+    needs (``rate_window - 1`` of them; ``rate_window`` with sub-steps, whose intervals are sized by the
+    draws before them), so a resumed run averages the same calls.
     """
     import hashlib
     import io

@@ -161,8 +161,9 @@ CF_ATTRS = {
     "update_max_section": ("section with the largest wear depth of one passage in the interval (it sets the "
                            "interval's traffic)", "1"),
     "update_draw": ("draw of the passage ensemble simulated in the update (its irregularity realisations' "
-                    "seed index; repeated by the sub-steps of one draw with run.update_control = substep; -1 "
-                    "if not recorded)", "1"),
+                    "seed index; with run.update_scheme = heun the predictor's, the corrector's is one more; "
+                    "repeated by the sub-steps of one draw with run.update_control = substep; -1 if not "
+                    "recorded)", "1"),
     "section": ("results entry: section name, or section/component for its other rail components", "1"),
     "tonnage_Mt": ("traffic at the snapshot (million tonnes)", "Mt"),
     "update": ("index of the profile update", "1"),

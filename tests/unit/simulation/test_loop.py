@@ -207,14 +207,33 @@ def test_no_interval_wears_more_than_the_overshoot_and_the_cap_holds():
         assert rec.passages * rec.max_depth_per_passage_m <= OVERSHOOT * 5e-5 * (1 + 1e-9)
 
 
+class IIDEngine(SaturatingEngine):
+    """The saturating law times an independent draw per ``update_index``: ``hi`` with probability
+    ``p``, else ``lo`` (seeded by ``(seed, update_index)``, so a repeated index repeats its draw, as the
+    multibody passages do)."""
+
+    def __init__(self, seed=0, hi=1.5, lo=0.5, p=0.5):
+        super().__init__()
+        self.seed, self.hi, self.lo, self.p = seed, hi, lo, p
+
+    def mean_factor(self):
+        return self.p * self.hi + (1 - self.p) * self.lo
+
+    def wear_per_passage(self, secs, update_index=0):
+        pw = super().wear_per_passage(secs, update_index)
+        f = self.hi if np.random.default_rng([self.seed, update_index]).random() < self.p else self.lo
+        return PassageWear({k: [f * a for a in v] for k, v in pw.depth.items()}, pw.timings)
+
+
 @pytest.mark.parametrize("overshoot", [1.0, 2.0, 3.5])
 def test_no_interval_wears_more_than_max_overshoot_steps(overshoot):
-    """``max_overshoot`` bounds every interval's largest profile change, and it binds: with draws of
-    1.5 times the mean and a window of three, intervals of more than one step occur only where it allows them."""
-    res = run(NoisyEngine(), 5e-5, rate_window=3, max_overshoot=overshoot)
+    """``max_overshoot`` bounds every interval's largest profile change, and the bound is reached:
+    draws of 4 times the mean (one in five) against a window of 8 would change a profile by up to
+    5.6 steps."""
+    res = run(IIDEngine(hi=4.0, lo=0.25, p=0.2), 5e-6, rate_window=8, max_overshoot=overshoot)
     applied = [rec.passages * rec.max_depth_per_passage_m for rec in res.history]
-    assert max(applied) <= overshoot * 5e-5 * (1 + 1e-9)
-    assert (max(applied) > 1.05 * 5e-5) == (overshoot > 1.0)
+    assert max(applied) <= overshoot * 5e-6 * (1 + 1e-9)
+    assert max(applied) == pytest.approx(overshoot * 5e-6, rel=1e-9)
 
 
 class SwitchingContactEngine(SaturatingEngine):
@@ -268,29 +287,31 @@ def test_max_overshoot_below_one_step_is_refused():
 
 
 # ------------------------------------------------------------------ sub-steps with the same draw
-def test_substeps_are_strict_and_converge_to_the_mean_law_where_cutting_is_biased():
-    """Draws alternating 1.5 / 0.5 (mean 1), window 4, one step at most per update. Cutting the
-    interval of a fast draw to one step makes the interval depend on the draw: the loop wears slower
-    than the mean law, and more so as the step shrinks (-5 % at 0.0125 mm: the harmonic-mean bias,
-    partly, which outgrows Euler's positive first-order error on this law); running the interval in
-    sub-steps with the same draw converges to the closed form at the mean rate (within 1.5 % at
-    0.0125 mm, the noiseless loop's 1.1 %, and closer than at 0.05 mm), and no update changes a section
-    by more than one step."""
+@pytest.mark.parametrize("window", [3, 4])
+def test_substeps_are_unbiased_where_cutting_is_not(window):
+    """Independent draws of 1.5 or 0.5 times the saturating law (mean 1), one step of 0.001 mm at most
+    per update, eight seeds (their mean's standard error is 0.3-0.6 %). Cutting the interval of a draw
+    above the window's mean makes the interval depend on the draw: the loop wears about 10 % slower than
+    the closed form at the mean rate (the default ``max_overshoot = 2`` about 5 %, measured the same way).
+    Running the interval in sub-steps with the same draw, sized by the draws before it, is within 2 % of
+    it, and no update changes a section by more than one step."""
     n = 30e6 / 850
     exact = SaturatingEngine().exact(n)
     err = {}
     for control in ("cut", "substep"):
-        for step in (5e-5, 1.25e-5):
-            res = run(NoisyEngine(), step, rate_window=4, max_overshoot=1.0, update_control=control)
+        e = []
+        for seed in range(8):
+            res = run(IIDEngine(seed), 1e-6, rate_window=window, max_overshoot=1.0, update_control=control)
             for rec in res.history:
-                assert rec.passages * rec.max_depth_per_passage_m <= step * (1 + 1e-9)
-            err[control, step] = (res.sections[0].max_depth - exact) / exact
-    assert abs(err["substep", 1.25e-5]) < 0.015 and abs(err["substep", 1.25e-5]) < abs(err["substep", 5e-5])
-    assert err["cut", 1.25e-5] < -0.03 and err["cut", 1.25e-5] < err["cut", 5e-5]
+                assert rec.passages * rec.max_depth_per_passage_m <= 1e-6 * (1 + 1e-9)
+            e.append((res.sections[0].max_depth - exact) / exact)
+        err[control] = float(np.mean(e))
+    assert abs(err["substep"]) < 0.02
+    assert err["cut"] < -0.05
 
 
 def test_substeps_simulate_the_same_draw_again_and_number_the_draws():
-    class Recording(NoisyEngine):
+    class Recording(IIDEngine):
         def __init__(self):
             super().__init__()
             self.indices = []
@@ -300,13 +321,55 @@ def test_substeps_simulate_the_same_draw_again_and_number_the_draws():
             return super().wear_per_passage(secs, update_index)
 
     eng = Recording()
-    res = run(eng, 5e-5, tonnage=10.0, rate_window=4, max_overshoot=1.0, update_control="substep")
+    res = run(eng, 5e-6, tonnage=10.0, rate_window=4, max_overshoot=1.0, update_control="substep")
     assert eng.indices == [rec.draw for rec in res.history]
     distinct = list(dict.fromkeys(eng.indices))
     assert distinct == list(range(len(distinct))) and len(eng.indices) > len(distinct)
-    # a draw is continued exactly while its interval is unfinished
+    # a draw is continued exactly while its interval is unfinished, and the last interval is finished
     for a, b in zip(res.history, res.history[1:]):
         assert (b.draw == a.draw) == (a.plan_left > 0.0)
+    assert res.history[-1].plan_left == 0.0 and res.tonnage_Mt == pytest.approx(10.0)
+
+
+def test_substeps_keep_the_cap_on_a_draws_interval_and_the_floor_on_each_substep():
+    eng = IIDEngine(hi=4.0, lo=0.25, p=0.2)
+    res = run(eng, 5e-6, rate_window=4, max_overshoot=1.0, update_control="substep",
+              min_interval_Mt=0.3, max_interval_Mt=2.0)
+    per_draw: dict[int, float] = {}
+    for rec in res.history:
+        width = rec.tonnage_end_Mt - rec.tonnage_start_Mt
+        per_draw[rec.draw] = per_draw.get(rec.draw, 0.0) + width
+        # shorter than the floor only where the draw's interval (or the run) ends
+        assert width >= 0.3 - 1e-9 or rec.plan_left == 0.0
+    assert max(per_draw.values()) <= 2.0 + 1e-9
+    assert any(rec.plan_left > 0.0 for rec in res.history)
+
+
+def test_a_continued_draw_that_no_longer_wears_runs_the_rest_of_its_interval_without_wear():
+    """The contact can leave a section within a draw's interval: the continued draw then wears nothing,
+    the rest of its interval passes without wear, and the next update draws new passages (the run does
+    not stop as when a new draw wears nothing)."""
+    class LosesContactOnce(IIDEngine):
+        def __init__(self):
+            super().__init__(hi=4.0, lo=0.25, p=0.2)
+            self.seen, self.zeroed = set(), None
+
+        def wear_per_passage(self, secs, update_index=0):
+            pw = super().wear_per_passage(secs, update_index)
+            if update_index in self.seen and self.zeroed is None:
+                self.zeroed = update_index
+                return PassageWear({k: [0.0 * a for a in v] for k, v in pw.depth.items()}, pw.timings)
+            self.seen.add(update_index)
+            return pw
+
+    eng = LosesContactOnce()
+    res = run(eng, 5e-6, tonnage=10.0, rate_window=4, max_overshoot=1.0, update_control="substep")
+    k = next(i for i, rec in enumerate(res.history) if rec.max_depth_per_passage_m == 0.0)
+    before, zero, after = res.history[k - 1], res.history[k], res.history[k + 1]
+    assert zero.draw == before.draw == eng.zeroed and before.plan_left > 0.0
+    assert zero.passages == pytest.approx(before.plan_left, rel=1e-12) and zero.plan_left == 0.0
+    assert after.draw == zero.draw + 1 and after.max_depth_per_passage_m > 0.0
+    assert res.tonnage_Mt == pytest.approx(10.0) and res.stopped_reason == "tonnage reached"
 
 
 def test_substep_follows_a_switching_contact_as_strictly_as_cutting():
@@ -321,16 +384,18 @@ def test_substep_follows_a_switching_contact_as_strictly_as_cutting():
 
 def test_resume_in_the_middle_of_a_draw_repeats_the_uninterrupted_run(tmp_path):
     kw = dict(rate_window=4, max_overshoot=1.0, update_control="substep")
-    full = run(NoisyEngine(), 1.25e-5, tonnage=5.0, **kw)
-    stop = next(i for i, rec in enumerate(full.history) if rec.plan_left > 0.0) + 1
-    d = tmp_path / "ck"
-    first = run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=1.25e-5,
-                     snapshot_every_Mt=5.0, max_updates=stop, checkpoint_dir=d, **kw)
-    assert first.history[-1].plan_left > 0.0
-    res = run_loop(NoisyEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=1.25e-5,
-                   snapshot_every_Mt=5.0, max_updates=10_000, checkpoint_dir=d, resume=True, **kw)
-    assert np.array_equal(res.sections[0].components[0].depth, full.sections[0].components[0].depth)
-    assert [r.draw for r in res.history] == [r.draw for r in full.history]
+    full = run(IIDEngine(), 2.5e-6, tonnage=5.0, **kw)
+    mid = [i for i, rec in enumerate(full.history) if rec.plan_left > 0.0]
+    assert len(mid) >= 3 and mid[2] >= 4  # past the first draws: the window is full
+    for stop in (mid[0] + 1, mid[2] + 1):
+        d = tmp_path / f"ck{stop}"
+        first = run_loop(IIDEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=2.5e-6,
+                         snapshot_every_Mt=5.0, max_updates=stop, checkpoint_dir=d, **kw)
+        assert first.history[-1].plan_left > 0.0
+        res = run_loop(IIDEngine(), sections(), tonnage_Mt=5.0, train_mass_t=850.0, update_step=2.5e-6,
+                       snapshot_every_Mt=5.0, max_updates=10_000, checkpoint_dir=d, resume=True, **kw)
+        assert np.array_equal(res.sections[0].components[0].depth, full.sections[0].components[0].depth)
+        assert [r.draw for r in res.history] == [r.draw for r in full.history]
 
 
 def test_unknown_update_control_and_substeps_with_heun_are_refused():

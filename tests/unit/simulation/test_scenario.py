@@ -237,3 +237,20 @@ def test_update_control_substep_reaches_the_loop_and_needs_euler():
         default_scenario().with_overrides({"run.update_control": "substep", "run.update_scheme": "heun"})
     with pytest.raises(ScenarioError, match="run.update_control"):
         default_scenario().with_overrides({"run.update_control": "split"})
+
+
+def test_run_scenario_hands_the_update_control_keys_to_the_loop(tmp_path, monkeypatch):
+    from turnout_wear.simulation import _analytic, api
+
+    seen = {}
+    real = api.run_loop
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(api, "run_loop", spy)
+    sc = default_scenario().with_overrides({"run.tonnage_Mt": 1.0, "run.max_overshoot": 1.5,
+                                            "run.update_control": "substep"})
+    api.run_scenario(sc, tmp_path / "run", engine_factory=_analytic.build_run)
+    assert seen["max_overshoot"] == 1.5 and seen["update_control"] == "substep"

@@ -22,8 +22,9 @@ The interface of a passage model (the registry's ``requires``)::
     passes(inputs: PassageInputs, sections: Sequence[PassageSection], update_index: int = 0,
            map_fn=None) -> PassageRecords
 
-``update_index`` is the number of profile updates before this call (a model that varies its passages
-derives its seeds from it); ``map_fn(fn, items, label=None) -> list`` computes independent pieces
+``update_index`` numbers the draws of the passages (the wear loop's profile updates before this call,
+or its draw with sub-steps, which repeat it to simulate the same passages again; a model that varies
+its passages derives its seeds from it); ``map_fn(fn, items, label=None) -> list`` computes independent pieces
 (sections, realisations), e.g. in parallel processes, with results bit-identical to the serial map;
 ``label`` names the items for progress ("passages", "contact tables") and changes nothing else.
 """
