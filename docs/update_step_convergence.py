@@ -25,8 +25,6 @@ import json
 import statistics
 from pathlib import Path
 
-import numpy as np
-
 from turnout_wear.simulation.api import run_scenario
 from turnout_wear.simulation.scenario import default_scenario
 from turnout_wear.simulation.study import PAPER_VALUES, _run_or_reuse, study_cases
@@ -93,11 +91,13 @@ def main() -> None:
         r, st, se = args.only.split(":")
         jobs = [(r, float(st), int(se))]
     target = float(overrides.get("run.tonnage_Mt", TONNAGE_MT))
-    results = {}
+    results, summaries, jobs_order = {}, {}, []
     for route, step, seed in jobs:
         d = args.out / f"{route}_step{step:g}{tag}_s{seed}"
         summ = _run_or_reuse(runner, _case(route, step, seed, overrides), d, False, None)
         results[(route, step, seed)] = _named_depths(summ, route)
+        summaries[(route, step, seed)] = summ
+        jobs_order.append((route, step, seed))
     if args.only:
         print(json.dumps({args.only: results[jobs[0]]}))
         return
@@ -106,7 +106,12 @@ def main() -> None:
         sec = PAPER_VALUES[route]["section"]
         setting = f" ({', '.join(f'{k} = {v}' for k, v in sorted(overrides.items()))})" if overrides else ""
         print(f"\n{route} route, `{sec}`, traction model{setting}: maximum depth on the switch rail (mm)")
-        snaps_at = ", ".join(f"{t:g}" for t in np.arange(5.0, target - 1e-6, 5.0)) or "-"
+        # the snapshot tonnages of the route's first run that reached the target (all runs share them;
+        # a run that stopped early has its final state as the last snapshot, so its inner ones are these)
+        runs = [summaries[k] for k in jobs_order if k[0] == route]
+        full_runs = [r for r in runs if r["tonnage_Mt"] >= target - 1e-6] or runs
+        inner_t = (full_runs[0]["sections"][sec].get("snapshot_tonnage_Mt") or [])[1:-1] if full_runs else []
+        snaps_at = ", ".join(f"{t:g}" for t in inner_t) or "-"
         print(f"\n| update step (mm) | seed | updates | {snaps_at} Mt | {target:g} Mt |")
         print("|---:|---:|---:|---|---:|")
         for step in steps:

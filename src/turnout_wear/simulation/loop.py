@@ -227,7 +227,10 @@ def run_loop(
         contact that moves within the interval is followed); the floor applies to the interval and to
         each sub-step, the cap to the interval. Costs an engine call per extra sub-step, only for draws
         above the mean; ``max_updates`` counts the sub-steps. Its draws are numbered 0, 1, 2, ... (the
-        history's ``draw``).
+        history's ``draw``). Limitation: with heavy-tailed draws one extreme draw wears for its whole
+        interval, in as many sub-steps as it takes (40 on the straight route: a single irregularity
+        realisation standing for hundreds of passages; ``docs/decisions/wear-loop.md``), which the wear's
+        nonlinear response to the profile does not average out.
     """
     if scheme not in ("euler", "heun"):
         raise ValueError(f"scheme must be 'euler' or 'heun', got {scheme!r}")

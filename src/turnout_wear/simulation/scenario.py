@@ -87,7 +87,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
                               "'substep' keeps the interval the rate window sized and runs it in sub-steps "
                               "of at most run.max_overshoot steps, each simulating the same passages again "
                               "on the updated profiles (unbiased and strict; an engine call per extra "
-                              "sub-step; Euler only)", kind=str, choices=("cut", "substep")),
+                              "sub-step; Euler only; one extreme draw may then wear for many sub-steps)",
+                              kind=str, choices=("cut", "substep")),
         "min_interval_Mt": Key(0.0, "floor on the traffic between two profile updates, Mt (0: none)", minimum=0.0),
         "max_interval_Mt": Key(5.0, "cap on the traffic between two profile updates, Mt", minimum=0.0,
                                exclusive_min=True),
