@@ -44,6 +44,17 @@ class SaturatingEngine:
         return self.d0 * (np.sqrt(1 + 2 * r0 * n / self.d0) - 1)
 
 
+class Recorder:
+    """Any engine, recording the ``update_index`` of every call in ``indices``."""
+
+    def __init__(self, engine):
+        self.engine, self.indices = engine, []
+
+    def wear_per_passage(self, secs, update_index=0):
+        self.indices.append(update_index)
+        return self.engine.wear_per_passage(secs, update_index)
+
+
 def run(engine, step, tonnage=30.0, **kw):
     return run_loop(engine, sections(), tonnage_Mt=tonnage, train_mass_t=850.0, update_step=step,
                     snapshot_every_Mt=5.0, max_updates=10_000, **kw)
@@ -311,16 +322,7 @@ def test_substeps_are_unbiased_where_cutting_is_not(window):
 
 
 def test_substeps_simulate_the_same_draw_again_and_number_the_draws():
-    class Recording(IIDEngine):
-        def __init__(self):
-            super().__init__()
-            self.indices = []
-
-        def wear_per_passage(self, secs, update_index=0):
-            self.indices.append(update_index)
-            return super().wear_per_passage(secs, update_index)
-
-    eng = Recording()
+    eng = Recorder(IIDEngine())
     res = run(eng, 5e-6, tonnage=10.0, rate_window=4, max_overshoot=1.0, update_control="substep")
     assert eng.indices == [rec.draw for rec in res.history]
     distinct = list(dict.fromkeys(eng.indices))
@@ -435,16 +437,7 @@ def test_heun_scheme_converges_to_the_closed_form_second_order():
 
 
 def test_heun_scheme_makes_two_calls_per_update_and_numbers_them():
-    class Recording(SaturatingEngine):
-        def __init__(self):
-            super().__init__()
-            self.indices = []
-
-        def wear_per_passage(self, secs, update_index=0):
-            self.indices.append(update_index)
-            return super().wear_per_passage(secs, update_index)
-
-    eng = Recording()
+    eng = Recorder(SaturatingEngine())
     res = run(eng, 5e-5, tonnage=5.0, scheme="heun")
     assert eng.indices == list(range(2 * res.n_updates))
 
